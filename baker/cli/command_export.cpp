@@ -49,7 +49,6 @@ void register_export_command(CLI::App& app, CliContext& context) {
             if (!has_extension(out, {".glb", ".gltf"}))
                 throw Error(ErrorKind::Usage, describe("", "--out", "must end in .glb or .gltf", out));
             require_input(o->file, "file");
-            prepare_output_file(out);
             AvatarExportOptions ao;
             ao.kind = o->fields == "muscle" ? MIMIK_FIELD_MUSCLE
                       : o->fields == "action_unit" ? MIMIK_FIELD_ACTION_UNIT
@@ -73,6 +72,9 @@ void register_export_command(CLI::App& app, CliContext& context) {
                                          o->fields));
                 }
             }
+            // Like render's name check, a usage error leaves no folder behind: the
+            // folder is made once the request is known to be valid, before the export.
+            prepare_output_file(out);
             ao.normals = !o->no_normals;
             GltfOptions go;
             go.animate = o->animate;

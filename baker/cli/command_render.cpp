@@ -40,12 +40,13 @@ void register_render_command(CLI::App& app, CliContext& context) {
                 throw Error(ErrorKind::Usage, describe("", "--out", "render writes PNG: the name must end in .png",
                                                        o->out));
             require_input(o->file, "file");
-            prepare_output_file(o->out);
             view.yaw_degrees = o->yaw;
             view.wireframe = o->wireframe;
             view.normals = o->normals == "blend" ? MIMIK_NORMALS_BLEND : MIMIK_NORMALS_RECOMPUTE;
             const LoadedAvatar avatar(o->file);
             const std::vector<float> w = parse_weights(avatar.get(), o->weights);
+            // The folder once the weights are known to be valid: a usage error leaves none behind.
+            prepare_output_file(o->out);
             MixRenderer renderer(avatar.get(), view);
             write_png(o->out, renderer.render(w));
             if (!context.quiet) std::printf("wrote %s (%d x %d)\n", o->out.c_str(), view.width, view.height);

@@ -129,11 +129,11 @@ TEST_CASE("cli.usage_errors: bad flags and values exit 2 with a message") {
 
     const fs::path d = temp_dir("usage");
     const std::string file = known_file(d);
-    r = run("render " + file + " --weights joy=1 --out " + (d / "x.png").string());
+    r = run("render " + file + " --weights joy=1 --out " + (d / "new" / "x.png").string());
     CHECK(r.code == 2);
     CHECK(contains(r.out, "joy"));
     CHECK(contains(r.out, "happiness"));  // lists what the file has
-    CHECK(!fs::exists(d / "x.png"));
+    CHECK(!fs::exists(d / "new"));         // no output, not even its folder
     r = run("render " + file + " --weights happiness=lots");
     CHECK(r.code == 2);
     CHECK(contains(r.out, "lots"));
@@ -144,10 +144,10 @@ TEST_CASE("cli.usage_errors: bad flags and values exit 2 with a message") {
     CHECK(r.code == 2);
     CHECK(contains(r.out, "--out: render writes PNG: the name must end in .png (got " + (d / "x.jpg").string()));
     CHECK(!fs::exists(d / "x.jpg"));
-    r = run("export " + file + " --fields muscle --out " + (d / "m.glb").string());
+    r = run("export " + file + " --fields muscle --out " + (d / "new" / "m.glb").string());
     CHECK(r.code == 2);
     CHECK(contains(r.out, "no muscle fields (it has: emotion (6))"));
-    CHECK(!fs::exists(d / "m.glb"));
+    CHECK(!fs::exists(d / "new"));  // no output, not even its folder
     fs::remove_all(d);
 }
 
