@@ -22,8 +22,7 @@ target_compile_options(mimik_volume_preview PRIVATE ${MIMIK_CXX_WARNINGS})
 add_executable(test_acquire_range_cleanup test_range_cleanup.cpp)
 target_link_libraries(test_acquire_range_cleanup PRIVATE mimik_acquire_volume mimik_acquire_scan doctest::doctest)
 target_compile_options(test_acquire_range_cleanup PRIVATE ${MIMIK_CXX_WARNINGS})
-target_compile_definitions(test_acquire_range_cleanup PRIVATE MIMIK_SHARED_DATA_DIR="${MIMIK_SHARED_DATA_DIR}"
-  MIMIK_HAVE_SCAN)
+target_compile_definitions(test_acquire_range_cleanup PRIVATE MIMIK_SHARED_DATA_DIR="${MIMIK_SHARED_DATA_DIR}")
 add_test(NAME acquire.range_cleanup COMMAND test_acquire_range_cleanup)
 
 # The libFuzzer harness of the volume readers: scripts/fuzz.sh builds it with clang

@@ -15,9 +15,7 @@
 #include "acquire/common/clean_range_image.hpp"
 #include "acquire/volume/head_phantom.hpp"
 #include "acquire/volume/scan_volume.hpp"
-#ifdef MIMIK_HAVE_SCAN
 #include "acquire/scan/scan.hpp"
-#endif
 
 #include <algorithm>
 #include <cmath>
@@ -186,7 +184,6 @@ TEST_CASE("range cleanup: the measurement behind the constants (phantom CT)") {
     CHECK(h.largest_enclosed_mm2 <= kMaxHoleMm2);
 }
 
-#ifdef MIMIK_HAVE_SCAN
 TEST_CASE("range cleanup: the measurement behind the constants (james scan)") {
     const std::string dir = std::string(MIMIK_SHARED_DATA_DIR) + "/scans/james";
     struct stat st;
@@ -207,7 +204,6 @@ TEST_CASE("range cleanup: the measurement behind the constants (james scan)") {
     const HoleFigures h = measure_holes("james scan", raw);
     CHECK(h.enclosed > 0);
 }
-#endif
 
 int main(int argc, char** argv) {
     doctest::Context context(argc, argv);
