@@ -49,8 +49,13 @@ step() {  # step NAME: ends the previous step's clock, starts NAME's
 
 step "dependencies"
 if [ "$web" = 1 ]; then "$here/scripts/install_deps.sh" --web; else "$here/scripts/install_deps.sh"; fi
+# With --web / --ci the web tests must run: the build fails without emcc
+# (MIMIK_BUILD_WASM=ON) and web.browser fails, not skips, without chromium or
+# playwright-core (MIMIK_WEB_REQUIRED=1).
+build_args=()
+if [ "$web" = 1 ]; then build_args+=(-DMIMIK_BUILD_WASM=ON); export MIMIK_WEB_REQUIRED=1; fi
 step "build (Release)"
-"$here/scripts/build.sh"
+"$here/scripts/build.sh" ${build_args[@]+"${build_args[@]}"}
 step "ctest (Release)"
 (cd "${MIMIK_BUILD_DIR:-$here/build}" && ctest --output-on-failure -j 2)
 

@@ -39,7 +39,7 @@ const state = {
   face: null,
   renderer: null,
   follower: null,
-  sliders: new Map(), // slot -> { input, output }
+  sliders: new Map(), // slot -> { slot, input, output, shown }
   channels: null,     // stream name -> field (channelsOf)
   blendOptions: { normals: params.get('normals') || 'blend', simd: params.get('simd') || 'auto',
                   skipBelow: number('skip', 0) },
@@ -87,10 +87,13 @@ function buildSliders() {
       input.dataset.field = f.name;
       const output = document.createElement('output');
       output.textContent = '0.00';
+      // shown: the weight the slider last showed (NaN: show it again, e.g. after a drag).
+      const entry = { slot: f.slot, input, output, shown: 0 };
       input.addEventListener('input', () => state.follower.set(f.slot, Number(input.value)));
+      input.addEventListener('blur', () => { entry.shown = NaN; });
       row.append(name, input, output);
       box.append(row);
-      state.sliders.set(f.slot, { input, output });
+      state.sliders.set(f.slot, entry);
     }
     groups.append(set);
   }
@@ -161,8 +164,12 @@ function frame(now) {
       $('stats').textContent = state.lastError;
     }
     push(state.drawTimes, state.renderer.draw());
-    for (const [slot, s] of state.sliders) {
-      const w = face.weights[slot];
+    // The sliders follow the weights; the DOM is touched only where one moved.
+    const weights = face.weights;
+    for (const s of state.sliders.values()) {
+      const w = weights[s.slot];
+      if (w === s.shown) continue;
+      s.shown = w;
       if (document.activeElement !== s.input) s.input.value = w;
       s.output.textContent = w.toFixed(2);
     }
@@ -174,9 +181,11 @@ function frame(now) {
     }
     if (state.lastError) $('stream').dataset.error = state.lastError;
   }
-  const waiters = state.waiters;
-  state.waiters = [];
-  for (const resolve of waiters) resolve();
+  if (state.waiters.length) {
+    const waiters = state.waiters;
+    state.waiters = [];
+    for (const resolve of waiters) resolve();
+  }
   requestAnimationFrame(frame);
 }
 

@@ -185,6 +185,11 @@ export class FaceRenderer {
     const r = Math.hypot(...half) * 1.5 + 1;
     this.near = Math.max(distance - r, distance * 1e-3);
     this.far = distance + r;
+    // The matrices change only here (and the projection with the canvas's
+    // shape): draw() allocates nothing.
+    this.view = viewMatrix(this.eye, this.target);
+    this.projection = null;
+    this.projectionAspect = 0;
   }
 
   /** Streams the face's current positions and normals and draws; returns the draw time (ms). */
@@ -195,7 +200,8 @@ export class FaceRenderer {
     const width = this.canvas.width;
     const height = this.canvas.height;
     gl.viewport(0, 0, width, height);
-    gl.clearColor(...this.background);
+    const bg = this.background;
+    gl.clearColor(bg[0], bg[1], bg[2], bg[3]);
     gl.clear(gl.COLOR_BUFFER_BIT | gl.DEPTH_BUFFER_BIT);
     if (!face) return performance.now() - t0;
     gl.enable(gl.DEPTH_TEST);
@@ -204,8 +210,12 @@ export class FaceRenderer {
     gl.bufferSubData(gl.ARRAY_BUFFER, 0, face.positions);
     gl.bindBuffer(gl.ARRAY_BUFFER, this.normalBuffer);
     gl.bufferSubData(gl.ARRAY_BUFFER, 0, face.normals);
-    gl.uniformMatrix4fv(this.uniforms.u_view, false, viewMatrix(this.eye, this.target));
-    gl.uniformMatrix4fv(this.uniforms.u_projection, false, projectionMatrix(width / height, this.near, this.far));
+    if (this.projectionAspect !== width / height) {
+      this.projectionAspect = width / height;
+      this.projection = projectionMatrix(this.projectionAspect, this.near, this.far);
+    }
+    gl.uniformMatrix4fv(this.uniforms.u_view, false, this.view);
+    gl.uniformMatrix4fv(this.uniforms.u_projection, false, this.projection);
     gl.uniform3fv(this.uniforms.u_base_color, SKIN_TONE);
     gl.uniform1i(this.uniforms.u_use_texture, this.hasTexture ? 1 : 0);
     gl.uniform1i(this.uniforms.u_use_normals, 1);

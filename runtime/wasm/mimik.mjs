@@ -23,6 +23,8 @@
 const KINDS = ['emotion', 'muscle', 'action_unit', 'muscle_force', 'blendshape'];
 const SIMD = { auto: 0, scalar: 1, sse2: 2, 'avx2+fma': 3, neon: 4, 'wasm-simd128': 5 };
 const NORMALS = { none: 0, recompute: 1, blend: 2 };
+// blend()'s default options: one object, so a frame's blend() creates none.
+const NO_OPTIONS = Object.freeze({});
 const RESULT_NAMES = [
   'MIMIK_SUCCESS', 'MIMIK_ERROR_INVALID_ARGUMENT', 'MIMIK_ERROR_OUT_OF_MEMORY', 'MIMIK_ERROR_IO',
   'MIMIK_ERROR_BAD_MAGIC', 'MIMIK_ERROR_UNSUPPORTED_VERSION', 'MIMIK_ERROR_TRUNCATED',
@@ -246,7 +248,7 @@ class Face {
    * Allocates nothing. Throws MimikError on failure (a weight on a
    * muscle_force field: those are newtons, not displacements).
    */
-  blend(options = {}) {
+  blend(options = NO_OPTIONS) {
     const normals = NORMALS[options.normals ?? 'blend'];
     const simd = SIMD[options.simd ?? 'auto'];
     const skipBelow = options.skipBelow ?? 0;

@@ -14,7 +14,8 @@
 // OUT/frame_time.json and on stdout.
 //
 //   node tests/web/browser_test.mjs --bake build/mimik-bake --wasm build/wasm/web --out DIR
-// Exit status 0 pass, 1 fail, 77 skipped (no chromium or playwright-core).
+// Exit status 0 pass, 1 fail, 77 skipped (no chromium or playwright-core;
+// a failure instead when MIMIK_WEB_REQUIRED=1).
 import assert from 'node:assert/strict';
 import { spawn, spawnSync } from 'node:child_process';
 import { existsSync, mkdirSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
@@ -35,7 +36,13 @@ const args = { bake: null, wasm: null, out: null };
 for (let i = 2; i < process.argv.length; i += 2) args[process.argv[i].replace(/^--/, '')] = process.argv[i + 1];
 for (const k of ['bake', 'wasm', 'out']) if (!args[k]) throw new Error(`--${k} is required`);
 
+// MIMIK_WEB_REQUIRED=1 (scripts/test.sh --ci and --web): what is missing is
+// a failure, not a skip, so CI cannot pass without the browser test.
 function skip(why) {
+  if (process.env.MIMIK_WEB_REQUIRED === '1') {
+    console.error(`web.browser: FAILED: ${why}; MIMIK_WEB_REQUIRED=1 (scripts/test.sh --ci/--web) needs the browser test`);
+    process.exit(1);
+  }
   console.log(`web.browser: skipped: ${why}`);
   process.exit(77);
 }
