@@ -11,7 +11,7 @@
 //   skip=0            leave out fields whose contribution is at most this (mm)
 import { loadMimik } from './mimik/mimik.mjs';
 import { FaceRenderer } from './face_renderer.mjs';
-import { channelsOf, parseWeightsMessage, WeightsFollower } from './weights_stream.mjs';
+import { channelsOf, forEachMessageLine, parseWeightsMessage, WeightsFollower } from './weights_stream.mjs';
 
 const params = new URLSearchParams(location.search);
 const number = (name, fallback) => {
@@ -201,10 +201,7 @@ function connectWebSocket() {
   socket.addEventListener('open', () => show(`connected to ${url}`));
   socket.addEventListener('message', (event) => {
     if (typeof event.data !== 'string' || !state.face) return;
-    for (const line of event.data.split('\n')) {
-      const text = line.trim();
-      if (text && !text.startsWith('#')) applyMessage(text, url);
-    }
+    forEachMessageLine(event.data, (text) => applyMessage(text, url));
     show(`${url}: ${state.messages} messages, ${state.rejected} skipped` +
          `${state.lastError ? `\nlast: ${state.lastError}` : ''}`);
   });

@@ -16,8 +16,12 @@
 // ignored with one warning per name. A message older than the previous one
 // is skipped. A WebSocket text frame may carry several messages, one per line
 // (NDJSON), as a file or stdin does for mimik-conference; postMessage may send
-// the text or the object itself. (JSON.parse keeps the last of two equal keys,
-// where mimik-conference's own parser reports them.)
+// the text or the object itself. Members may nest 16 levels, as
+// mimik-conference allows. (Where the two still differ: JSON.parse keeps the
+// last of two equal keys, where mimik-conference's own parser reports them;
+// mimik-conference also refuses numbers written with more than 63 characters
+// and lines over 64 KiB. tests/web/conference_parity.test.mjs feeds both the
+// same messages.)
 //
 // Timing is live, as for mimik-conference's UDP input: a message takes
 // effect on the frame it arrives for. WeightsFollower then smooths, holds
@@ -25,6 +29,31 @@
 // --decay 1.0 by default).
 
 export const kClampTolerance = 1e-3;
+// Members other than "t" and "weights" may nest values this deep (a member's
+// value is level 1), as mimik-conference's parser allows (kMaxDepth).
+export const kMaxDepth = 16;
+
+function tooDeep(value, depth) {
+  if (depth > kMaxDepth) return true;
+  if (value === null || typeof value !== 'object') return false;
+  for (const v of Array.isArray(value) ? value : Object.values(value)) {
+    if (tooDeep(v, depth + 1)) return true;
+  }
+  return false;
+}
+
+/**
+ * The messages of a text (a WebSocket frame, an NDJSON file), one per line,
+ * as mimik-conference reads a file: each line trimmed, empty lines and lines
+ * starting with '#' skipped. Calls fn(message, lineNumber) (from 1).
+ */
+export function forEachMessageLine(text, fn) {
+  const lines = text.split('\n');
+  for (let i = 0; i < lines.length; ++i) {
+    const message = lines[i].trim();
+    if (message && !message.startsWith('#')) fn(message, i + 1);
+  }
+}
 
 const AU_NAME = /^AU0*([1-9][0-9]*)(_r|_c)?$/;
 
@@ -71,6 +100,8 @@ export function parseWeightsMessage(message, channels, count) {
     }
   }
   if (m === null || typeof m !== 'object' || Array.isArray(m)) throw new Error('a message is a JSON object');
+  // Also bounds the walk over an object sent by postMessage (which may be cyclic).
+  if (tooDeep(m, 0)) throw new Error(`nesting deeper than ${kMaxDepth} levels`);
   if (!('t' in m)) throw new Error('missing "t"');
   if (typeof m.t !== 'number' || !Number.isFinite(m.t) || m.t < 0) {
     throw new Error(`"t" must be a finite number >= 0, not ${JSON.stringify(m.t)}`);

@@ -16,6 +16,12 @@ add_test(NAME web.module COMMAND ${MIMIK_NODE} --test ${CMAKE_CURRENT_SOURCE_DIR
 add_test(NAME web.stream COMMAND ${MIMIK_NODE} --test ${CMAKE_CURRENT_SOURCE_DIR}/weights_stream.test.mjs)
 add_test(NAME web.serve COMMAND ${MIMIK_NODE} --test ${CMAKE_CURRENT_SOURCE_DIR}/serve.test.mjs)
 set_tests_properties(web.module web.serve PROPERTIES ENVIRONMENT "MIMIK_WEB_DIR=${web_dir}")
+if(TARGET mimik-conference)
+  # The page's reading of weight messages against mimik-conference's, line by line.
+  add_test(NAME web.conference_parity COMMAND ${MIMIK_NODE} --test ${CMAKE_CURRENT_SOURCE_DIR}/conference_parity.test.mjs)
+  set_tests_properties(web.conference_parity PROPERTIES ENVIRONMENT
+                       "MIMIK_WEB_DIR=${web_dir};MIMIK_CONFERENCE=$<TARGET_FILE:mimik-conference>")
+endif()
 add_test(NAME web.bench_smoke COMMAND ${MIMIK_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/bench_blend.mjs
                                       --native $<TARGET_FILE:web-bench-native> --wasm ${web_dir} --smoke)
 if(TARGET mimik-bake AND TARGET mimik_bake)

@@ -100,3 +100,12 @@ test('older messages are refused, unknown names warned once, sliders never decay
   f.update(100, 1, out);
   assert.equal(out[0], Math.fround(0.8));
 });
+
+test('other members nest at most 16 levels, as in mimik-conference; a cyclic object is refused', () => {
+  const deep = (d) => `{"t": 0, "weights": {}, "x": ${'['.repeat(d)}${']'.repeat(d)}}`;
+  assert.equal(parse(deep(16)).t, 0);
+  assert.throws(() => parse(deep(17)), /nesting deeper than 16 levels/);
+  const cyclic = { t: 0, weights: {}, x: {} };
+  cyclic.x.self = cyclic.x; // postMessage can send this (structured clone keeps cycles)
+  assert.throws(() => parse(cyclic), /nesting deeper than 16 levels/);
+});
