@@ -226,6 +226,82 @@ const paperChanged = changed(paper.pixels, rest.pixels);
 console.log(`70 % happiness + 30 % surprise: ${paperChanged} pixels changed`);
 assert.ok(paperChanged >= 0.005 * facePixels);
 
+// The page draws what the baker's previews show: mimik_render (mimik-bake
+// render, the same camera framing, lighting, texture and blended normals)
+// against the page's canvas, at rest and for the paper's mix. The two
+// rasterisers differ in antialiasing and texture filtering, and mimik_render
+// culls the back faces the page darkens (the mouth's inside), so the check
+// is statistical. Measured on the demo face (78 150 face pixels, outline
+// 1 117): the silhouettes (pixels unlike each image's own background)
+// overlap with IoU 0.9935; within the face the median pixel differs by 1
+// level (in its largest channel), 1.4 % of them by more than 32 (the edges
+// and the mouth's inside). Bounds, from what they must rule out (measured
+// by doing it): IoU >= 0.98 (mimik_render's own silhouette against itself
+// shifted 2 pixels: 0.978, zoomed 1 %: 0.980, 2 %: 0.961); median <= 4
+// levels and <= 5 % of the face beyond 32 (the page's texture flipped in v:
+// median 20, 38 %; its key light mirrored left-right: median 68, 75 %).
+async function decodePng(file) {
+  const b64 = readFileSync(file).toString('base64');
+  return Buffer.from(await page.evaluate(async (data) => {
+    const bytes = Uint8Array.from(atob(data), (ch) => ch.charCodeAt(0));
+    const bitmap = await createImageBitmap(new Blob([bytes], { type: 'image/png' }),
+      { colorSpaceConversion: 'none', premultiplyAlpha: 'none' });
+    const canvas = new OffscreenCanvas(bitmap.width, bitmap.height);
+    const context = canvas.getContext('2d');
+    context.drawImage(bitmap, 0, 0);
+    const rgba = context.getImageData(0, 0, bitmap.width, bitmap.height).data;
+    let s = '';
+    for (let i = 0; i < rgba.length; i += 0x8000) s += String.fromCharCode(...rgba.subarray(i, i + 0x8000));
+    return btoa(s);
+  }, b64), 'base64');
+}
+const nativeComparison = {};
+async function compareWithNative(name, pagePixels, weights) {
+  const out = path.join(args.out, `native_${name}.png`);
+  const render = spawnSync(args.bake, ['render', facePath, '--normals', 'blend', '--size', '512x512',
+    '--out', out, ...(weights ? ['--weights', weights] : [])], { encoding: 'utf8' });
+  assert.equal(render.status, 0, `mimik-bake render failed:\n${render.stdout}\n${render.stderr}`);
+  const native = await decodePng(out);
+  const size = 512;
+  assert.equal(native.length, size * size * 4);
+  assert.equal(pagePixels.length, size * size * 4);
+  const unlike = (px, i, bg) => Math.max(Math.abs(px[i] - bg[0]), Math.abs(px[i + 1] - bg[1]),
+    Math.abs(px[i + 2] - bg[2])) > 6;
+  const nativeBg = [native[0], native[1], native[2]];
+  const pageBg = [pagePixels[0], pagePixels[1], pagePixels[2]];
+  let inNative = 0;
+  let inPage = 0;
+  let inBoth = 0;
+  const diffs = [];
+  for (let y = 0; y < size; ++y) {
+    for (let x = 0; x < size; ++x) {
+      const i = 4 * (y * size + x);
+      const j = 4 * ((size - 1 - y) * size + x); // readPixels' rows run bottom to top
+      const a = unlike(native, i, nativeBg);
+      const b = unlike(pagePixels, j, pageBg);
+      inNative += a;
+      inPage += b;
+      if (a && b) {
+        ++inBoth;
+        diffs.push(Math.max(Math.abs(native[i] - pagePixels[j]), Math.abs(native[i + 1] - pagePixels[j + 1]),
+          Math.abs(native[i + 2] - pagePixels[j + 2])));
+      }
+    }
+  }
+  diffs.sort((p, q) => p - q);
+  const iou = inBoth / (inNative + inPage - inBoth);
+  const median = diffs[diffs.length >> 1];
+  const beyond = diffs.filter((d) => d > 32).length / diffs.length;
+  nativeComparison[name] = { iou, medianLevels: median, fractionBeyond32: beyond };
+  console.log(`${name} against mimik-bake render: silhouette IoU ${iou.toFixed(4)}, median difference ` +
+              `${median} levels, ${(100 * beyond).toFixed(2)} % of the face beyond 32`);
+  assert.ok(iou >= 0.98, `${name}: the page's silhouette differs from mimik_render's (IoU ${iou})`);
+  assert.ok(median <= 4, `${name}: the page's colours differ from mimik_render's (median ${median} levels)`);
+  assert.ok(beyond <= 0.05, `${name}: ${(100 * beyond).toFixed(1)} % of the face differs from mimik_render's by > 32`);
+}
+await compareWithNative('neutral', rest.pixels, null);
+await compareWithNative('paper_70_happiness_30_surprise', paper.pixels, 'happiness=0.7,surprise=0.3');
+
 // Neutral returns the exact rest image: the button ...
 await page.getByRole('button', { name: 'Neutral' }).click();
 await settle({});
@@ -271,7 +347,7 @@ const renderer = await page.evaluate(() => {
   return gl.getParameter(ext ? ext.UNMASKED_RENDERER_WEBGL : gl.RENDERER);
 });
 const frameTime = { userAgent: await page.evaluate(() => navigator.userAgent), renderer, nodes, triangles,
-                    loop: stats, measured, results, facePixels };
+                    loop: stats, measured, results, facePixels, nativeComparison };
 writeFileSync(path.join(args.out, 'frame_time.json'), `${JSON.stringify(frameTime, null, 2)}\n`);
 console.log(`frame time (headless chromium, ${renderer}; ${nodes} nodes, ${triangles} triangles, 512x512, ` +
             `blended normals): blend ${(1000 * measured.blendBatchMs).toFixed(1)} us, whole frame (blend + upload + ` +
