@@ -85,6 +85,13 @@ InspectResult inspect_mimik(const std::string& path) {
          ", checksum " + (result.checksum_ok ? "verified" : "MISMATCH (the file is corrupted)") + "\n";
     t += "  nodes          " + format_count(nodes) + "\n";
     t += "  triangles      " + format_count(triangles) + "\n";
+    j["render_lods"] = nlohmann::json::array();
+    for (uint32_t l = 0; l < mimik_lod_count(raw); ++l) {
+        uint32_t count = 0;
+        mimik_lod_triangles(raw, l, &count);
+        j["render_lods"].push_back(count);
+        t += "  render copy    " + format_count(count) + " triangles (decimated, for rendering)\n";
+    }
     t += "  bounds (mm)    x " + fmt("%.1f", lo[0]) + " .. " + fmt("%.1f", hi[0]) + ", y " +
          fmt("%.1f", lo[1]) + " .. " + fmt("%.1f", hi[1]) + ", z " + fmt("%.1f", lo[2]) + " .. " +
          fmt("%.1f", hi[2]) + "\n";

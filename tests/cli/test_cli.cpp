@@ -26,6 +26,7 @@
 #include <iterator>
 #include <string>
 #include <thread>
+#include <type_traits>
 #include <vector>
 
 #include <fcntl.h>
@@ -380,6 +381,31 @@ TEST_CASE("cli.inspect: counts, encodings, blocks and checksum of a known file")
     CHECK(j["fields"][0]["block_count"] == 5);
     CHECK(j["fields"][0]["encoding"] == "int16");
     CHECK(j["checksum"] == "ok");
+    CHECK(j["render_lods"].empty());
+    CHECK(!contains(r.out, "render copy"));
+
+    // A file with two decimated copies for rendering (--render-lod): each copy's
+    // triangle count, in the text and the JSON.
+    {
+        mimik::MimikAsset a = mimik::test_face(20, 16);
+        using Tris = std::decay_t<decltype(a.render_lods)>::value_type;
+        for (const Eigen::Index count : {Eigen::Index(101), Eigen::Index(37)}) {
+            Tris t(count, 3);
+            for (Eigen::Index i = 0; i < count; ++i)
+                for (int c = 0; c < 3; ++c) t(i, c) = a.F(i, c);
+            a.render_lods.push_back(t);
+        }
+        const std::string lod = (d / "lod.mimik").string();
+        mimik::write_mimik(lod, a);
+        Run l = run("inspect " + lod);
+        INFO(l.out);
+        CHECK(l.code == 0);
+        CHECK(contains(l.out, "render copy    101 triangles (decimated, for rendering)"));
+        CHECK(contains(l.out, "render copy    37 triangles (decimated, for rendering)"));
+        l = run("inspect --json " + lod);
+        CHECK(l.code == 0);
+        CHECK(nlohmann::json::parse(l.out)["render_lods"] == nlohmann::json::array({101, 37}));
+    }
 
     // One flipped byte in the middle: the checksum no longer verifies.
     std::vector<uint8_t> bytes = mimik::read_file(file);
