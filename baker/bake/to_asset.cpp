@@ -218,9 +218,15 @@ MimikAsset to_asset(const HeadModel& head, const ExpressionBake& b, const AssetO
     }
     if (ni) a.texture = inner.texture;
     else if (!head.texture.empty() && head.texture.channels == 3) a.texture = head.texture;
-    // The decimated copies cover the skin (its vertices come first).
-    for (const int target : options.render_lod_triangles)
-        if (target > 0 && target < r.F.rows()) a.render_lods.push_back(decimate_for_rendering(rest, r.F, target));
+    // The decimated copies cover everything drawn: the skin and, after it, the
+    // mouth's pocket and the eyeballs (each part gets its share of the target).
+    if (!options.render_lod_triangles.empty()) {
+        Eigen::MatrixXd all(ns + ni, 3);
+        all << rest, inner.V;
+        const Eigen::MatrixXi all_f = a.F.cast<int>();
+        for (const int target : options.render_lod_triangles)
+            if (target > 0 && target < all_f.rows()) a.render_lods.push_back(decimate_for_rendering(all, all_f, target));
+    }
 
     auto add = [&](mimik_field_kind kind, const std::string& name, const Eigen::VectorXd& coefficients) {
         AssetField f;

@@ -94,6 +94,56 @@ TEST_CASE("render lod: a decimated copy over the same nodes, close to the surfac
     CHECK_THROWS_AS(decimate_for_rendering(head.V, head.F, 0), Error);
 }
 
+TEST_CASE("render lod: every connected part keeps its share; non-manifold triangles are kept") {
+    // The synthetic head and, apart from it, a small cap (a 10 mm sphere's
+    // 9 x 9 grid of nodes, 128 triangles: under 4 % of the whole, as an
+    // eyeball cap is of a head) with one extra triangle on an inner edge of
+    // the cap (three triangles on one edge: non-manifold). In one global order
+    // of quadric errors a part keeps what its curvature earns, not its share:
+    // this cap kept 97 of its 128 triangles and the fin was dropped, while the
+    // demo head's flatter eyeball caps vanished from its copy altogether.
+    const HeadModel head = test::make_synthetic_head();
+    const Eigen::Index hv = head.V.rows(), hf = head.F.rows();
+    const int side = 9;
+    Eigen::MatrixXd V(hv + side * side + 1, 3);
+    V.topRows(hv) = head.V;
+    for (int i = 0; i < side; ++i)
+        for (int j = 0; j < side; ++j) {
+            const double th = 0.9 * (i - 4) / 4.0, ph = 0.9 * (j - 4) / 4.0;
+            V.row(hv + i * side + j) << 400 + 10 * std::sin(th) * std::cos(ph), 10 * std::sin(ph),
+                10 * std::cos(th) * std::cos(ph);
+        }
+    V.row(hv + side * side) << 400, 0, 25;  // the fin's tip, off the cap
+    std::vector<std::array<int, 3>> cap;
+    for (int i = 0; i + 1 < side; ++i)
+        for (int j = 0; j + 1 < side; ++j) {
+            const int a = int(hv) + i * side + j, b = a + side, c = a + 1, d = a + side + 1;
+            cap.push_back({a, b, d});
+            cap.push_back({a, d, c});
+        }
+    Eigen::MatrixXi F(hf + Eigen::Index(cap.size()) + 1, 3);
+    F.topRows(hf) = head.F;
+    for (size_t t = 0; t < cap.size(); ++t) F.row(hf + Eigen::Index(t)) << cap[t][0], cap[t][1], cap[t][2];
+    const int centre = int(hv) + 4 * side + 4;  // the inner edge (centre, centre + side + 1)
+    const std::array<uint32_t, 3> fin = {uint32_t(centre), uint32_t(centre + side + 1), uint32_t(hv + side * side)};
+    F.row(F.rows() - 1) << int(fin[0]), int(fin[1]), int(fin[2]);
+    const int target = int(F.rows() / 4);
+    const TriangleList lod = decimate_for_rendering(V, F, target);
+    long on_cap = 0, fins = 0;
+    for (Eigen::Index t = 0; t < lod.rows(); ++t) {
+        on_cap += lod(t, 0) >= uint32_t(hv) && lod(t, 1) >= uint32_t(hv) && lod(t, 2) >= uint32_t(hv);
+        fins += lod(t, 0) == fin[0] && lod(t, 1) == fin[1] && lod(t, 2) == fin[2];
+    }
+    std::printf("head + cap: %ld triangles -> %ld (target %d), %ld on the cap (of %zu)\n", long(F.rows()),
+                long(lod.rows()), target, on_cap, cap.size() + 1);
+    CHECK(lod.rows() <= target);
+    CHECK(fins == 1);
+    // The cap's share of the target is 128 / 4 = 32; the fin's nodes never
+    // collapse, so a little more may remain, never nothing.
+    CHECK(on_cap >= 16);
+    CHECK(on_cap <= long(cap.size()) / 2);
+}
+
 TEST_CASE("render lod: the written file carries the copy, renumbered with its nodes") {
     const HeadModel head = test::make_synthetic_head();
     const ExpressionBake b = bake_expressions(head);
