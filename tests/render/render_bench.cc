@@ -50,8 +50,10 @@ double seconds() {
 
 struct Mesh {
     std::string name;
-    std::vector<float> positions, normals;
+    std::vector<float> positions, normals, texcoords;
     std::vector<uint32_t> triangles;
+    std::vector<uint8_t> texture;  // RGB8, the file's own (empty: untextured)
+    uint32_t texture_width = 0, texture_height = 0;
     uint32_t nodes() const { return uint32_t(positions.size() / 3); }
     uint32_t count() const { return uint32_t(triangles.size() / 3); }
 };
@@ -78,6 +80,14 @@ bool from_file(const char* path, std::vector<Mesh>& out) {
     m.normals.resize(m.positions.size());
     mimik_compute_normals(a, m.positions.data(), m.normals.data(), m.normals.size());
     m.triangles.assign(mimik_triangles(a), mimik_triangles(a) + size_t(mimik_triangle_count(a)) * 3);
+    uint32_t tw = 0, th = 0;
+    const uint8_t* tex = mimik_texture_rgb8(a, &tw, &th);
+    if (tex && mimik_texcoords(a)) {
+        m.texture.assign(tex, tex + size_t(tw) * th * 3);
+        m.texture_width = tw;
+        m.texture_height = th;
+        m.texcoords.assign(mimik_texcoords(a), mimik_texcoords(a) + size_t(n) * 2);
+    }
     out.push_back(m);
     for (uint32_t l = 0; l < mimik_lod_count(a); ++l) {
         uint32_t count = 0;
@@ -297,8 +307,13 @@ void bench_mesh(const Mesh& m, uint32_t size, int rounds, int frames, const char
     mimik_renderer* none = make_renderer(MIMIK_ANTIALIAS_NONE, 0, size);
     mimik_renderer* edge = make_renderer(MIMIK_ANTIALIAS_EDGE, 0, size);
     mimik_renderer* ss2 = make_renderer(MIMIK_ANTIALIAS_SUPERSAMPLE, 2, size);
-    auto render = [&](mimik_renderer* r, const mimik_draw_desc& d) {
-        if (mimik_render(r, &view, &d, rgba.data(), rgba.size()) != MIMIK_SUCCESS) std::exit(1);
+    mimik_mesh_view textured_view = view;
+    textured_view.texcoords = m.texcoords.empty() ? nullptr : m.texcoords.data();
+    textured_view.texture_rgb8 = m.texture.empty() ? nullptr : m.texture.data();
+    textured_view.texture_width = m.texture_width;
+    textured_view.texture_height = m.texture_height;
+    auto render = [&](mimik_renderer* r, const mimik_draw_desc& d, const mimik_mesh_view* mv = nullptr) {
+        if (mimik_render(r, mv ? mv : &view, &d, rgba.data(), rgba.size()) != MIMIK_SUCCESS) std::exit(1);
     };
     mimik_draw_desc two_sided = draw;
     two_sided.draw_back_faces = 1;
@@ -314,6 +329,14 @@ void bench_mesh(const Mesh& m, uint32_t size, int rounds, int frames, const char
         {"mimik_render, edge pass (default)", [&] { render(edge, draw); }},
         {"mimik_render, supersample 2x2", [&] { render(ss2, draw); }},
     };
+    // A file's own texture, as a client draws it (mimik-conference): the
+    // textured program, and the edge pass over a textured image (its cost
+    // grows with the pixels the texture's contrast marks as edges).
+    const bool textured = !m.texture.empty();
+    if (textured) {
+        v.push_back({"mimik_render textured, no anti-aliasing", [&] { render(none, draw, &textured_view); }});
+        v.push_back({"mimik_render textured, edge pass (default)", [&] { render(edge, draw, &textured_view); }});
+    }
     measure(v, rounds, frames);
     auto best = [&](int i) { return v[size_t(i)].best * 1e3; };
     std::printf("\n%s: %u nodes, %u triangles, %ux%u\n", m.name.c_str(), m.nodes(), m.count(), size, size);
@@ -324,9 +347,13 @@ void bench_mesh(const Mesh& m, uint32_t size, int rounds, int frames, const char
         }
         std::printf("  %-58s %8.2f ms\n", v[i].label.c_str(), v[i].best * 1e3);
     }
-    std::printf("  mimik without anti-aliasing / reference: %.2f; edge pass / without: %.2f; "
-                "supersample 2x2 / without: %.2f; MSAA 4x / reference: %.2f\n",
-                best(5) / best(0), best(7) / best(5), best(8) / best(5), msaa ? best(4) / best(0) : 0.0);
+    std::printf("  mimik without anti-aliasing / reference: %.2f (/ the reference with back faces culled too: %.2f); "
+                "edge pass / without: %.2f; supersample 2x2 / without: %.2f; MSAA 4x / reference: %.2f\n",
+                best(5) / best(0), best(5) / best(3), best(7) / best(5), best(8) / best(5),
+                msaa ? best(4) / best(0) : 0.0);
+    if (textured)
+        std::printf("  textured (%ux%u): without anti-aliasing / reference: %.2f; edge pass / without: %.2f\n",
+                    m.texture_width, m.texture_height, best(9) / best(0), best(10) / best(9));
     if (frame_ms) *frame_ms = best(7);
     if (out_dir) {
         std::string base = m.name;
@@ -339,7 +366,14 @@ void bench_mesh(const Mesh& m, uint32_t size, int rounds, int frames, const char
         for (const auto& mode : modes) {
             render(mode.r, draw);
             const std::string path = std::string(out_dir) + "/" + base + "_" + mode.name + ".png";
-            mimik_write_png(path.c_str(), rgba.data(), size, size, 4);
+            if (mimik_write_png(path.c_str(), rgba.data(), size, size, 4) != MIMIK_SUCCESS)
+                std::fprintf(stderr, "mimik-render-bench: cannot write %s\n", path.c_str());
+        }
+        if (textured) {
+            render(edge, draw, &textured_view);
+            const std::string path = std::string(out_dir) + "/" + base + "_textured_edge.png";
+            if (mimik_write_png(path.c_str(), rgba.data(), size, size, 4) != MIMIK_SUCCESS)
+                std::fprintf(stderr, "mimik-render-bench: cannot write %s\n", path.c_str());
         }
         ref.current();
         ref.frame(m, true, false, false);
