@@ -433,7 +433,33 @@ int run_bytes(const Settings& s, const char* path, const std::vector<uint8_t>& b
                 bytes.size());
     // Every field a client blends: its blocks stored, and the share of nodes
     // that move by more than the field's error bound (what sparsity can save).
-    std::vector<float> decoded(size_t(n) * 3);
+    // ... and the triangles the field turns over at weight 1 (face normal
+    // against its rest normal: the surface folds through itself there, and no
+    // linear blend of normal deltas follows a normal that turns by ~180
+    // degrees; the worst nodes of the accuracy figures below sit there).
+    std::vector<float> decoded(size_t(n) * 3), moved(size_t(n) * 3);
+    const float* rest = mimik_rest_positions(a);
+    const uint32_t* tris = mimik_triangles(a);
+    auto turned_over = [&](const float* p) {
+        uint32_t count = 0;
+        for (uint32_t t = 0; t < mimik_triangle_count(a); ++t) {
+            double r[3], q[3];
+            for (int which = 0; which < 2; ++which) {
+                const float* x = which ? p : rest;
+                const float *a0 = x + 3 * size_t(tris[3 * t]), *a1 = x + 3 * size_t(tris[3 * t + 1]),
+                            *a2 = x + 3 * size_t(tris[3 * t + 2]);
+                const double u[3] = {a1[0] - a0[0], a1[1] - a0[1], a1[2] - a0[2]};
+                const double v[3] = {a2[0] - a0[0], a2[1] - a0[1], a2[2] - a0[2]};
+                double* o = which ? q : r;
+                o[0] = u[1] * v[2] - u[2] * v[1];
+                o[1] = u[2] * v[0] - u[0] * v[2];
+                o[2] = u[0] * v[1] - u[1] * v[0];
+            }
+            count += r[0] * q[0] + r[1] * q[1] + r[2] * q[2] < 0;
+        }
+        return count;
+    };
+    uint32_t folding_fields = 0;
     for (mimik_field_kind kind : {MIMIK_FIELD_EMOTION, MIMIK_FIELD_ACTION_UNIT, MIMIK_FIELD_BLENDSHAPE}) {
         for (uint32_t e = 0; e < mimik_field_count(a, kind); ++e) {
             mimik_field_info info;
@@ -445,14 +471,20 @@ int run_bytes(const Settings& s, const char* path, const std::vector<uint8_t>& b
                 moving += std::fabs(decoded[3 * size_t(i)]) > info.max_error ||
                           std::fabs(decoded[3 * size_t(i) + 1]) > info.max_error ||
                           std::fabs(decoded[3 * size_t(i) + 2]) > info.max_error;
-            std::printf("  %-20s %s, %u/%u blocks, %5.1f %% of the nodes move > %.3g mm, max %.2f mm%s\n", info.name,
+            for (size_t i = 0; i < moved.size(); ++i) moved[i] = rest[i] + decoded[i];
+            const uint32_t over = turned_over(moved.data());
+            folding_fields += over > 0;
+            std::printf("  %-20s %s, %u/%u blocks, %5.1f %% of the nodes move > %.3g mm, max %.2f mm%s, "
+                        "%u triangles turned over at 1\n",
+                        info.name,
                         info.encoding == MIMIK_ENCODING_FLOAT32   ? "float32"
                         : info.encoding == MIMIK_ENCODING_FLOAT16 ? "float16"
                                                                   : "int16",
                         info.stored_blocks, info.block_count, 100.0 * moving / n, double(info.max_error),
-                        double(info.max_abs), info.has_normal_deltas ? ", normal deltas" : "");
+                        double(info.max_abs), info.has_normal_deltas ? ", normal deltas" : "", over);
         }
     }
+    std::printf("  %u fields turn triangles over at weight 1\n", folding_fields);
     if (ne == 0) return 0;
     std::vector<float> all(ne, 1.0f / float(ne)), two(ne, 0.0f);
     two[0] = 0.6f;
