@@ -16,9 +16,9 @@
 #include <string.h>
 
 /* FXAA's high-quality constants (luma in [0, 255]): a contrast below
- * max(kEdgeMin, kEdgeRelative * local maximum) is not an edge. */
+ * max(kEdgeMin, local maximum / kEdgeRelativeInverse) is not an edge. */
 static const int kEdgeMin = 16;              /* 1/16 */
-static const float kEdgeRelative = 0.125f;   /* 1/8 */
+static const int kEdgeRelativeInverse = 8;   /* 1/8 */
 static const float kSubpixel = 0.75f;        /* share of the sub-pixel blend */
 static const int kSearchSteps = 12;          /* pixels followed each way along an edge */
 
@@ -31,10 +31,44 @@ static void luma_of(const uint8_t* src, size_t n, uint8_t* luma) {
         luma[i] = (uint8_t)((77u * src[0] + 150u * src[1] + 29u * src[2] + 128u) >> 8);
 }
 
+/* 1 where the pixel's contrast with its four neighbours makes it an edge:
+ * range >= kEdgeMin and range >= max / kEdgeRelativeInverse (in integers:
+ * kEdgeRelativeInverse * range >= max). Borders repeat the border pixel. */
+static uint8_t is_edge(int m, int n, int s, int e, int wv) {
+    int lo = m, hi = m;
+    lo = n < lo ? n : lo;
+    lo = s < lo ? s : lo;
+    lo = e < lo ? e : lo;
+    lo = wv < lo ? wv : lo;
+    hi = n > hi ? n : hi;
+    hi = s > hi ? s : hi;
+    hi = e > hi ? e : hi;
+    hi = wv > hi ? wv : hi;
+    return (uint8_t)((hi - lo >= kEdgeMin) & (kEdgeRelativeInverse * (hi - lo) >= hi));
+}
+
+static void edge_marks(const uint8_t* row, const uint8_t* up, const uint8_t* down, int w, uint8_t* marks) {
+    int x;
+    if (w == 1) {
+        marks[0] = is_edge(row[0], up[0], down[0], row[0], row[0]);
+        return;
+    }
+    marks[0] = is_edge(row[0], up[0], down[0], row[1], row[0]);
+    for (x = 1; x + 1 < w; ++x) marks[x] = is_edge(row[x], up[x], down[x], row[x + 1], row[x - 1]);
+    marks[w - 1] = is_edge(row[w - 1], up[w - 1], down[w - 1], row[w - 1], row[w - 2]);
+}
+
+static int marks_any8(const uint8_t* m) {
+    uint64_t v;
+    memcpy(&v, m, 8);
+    return v != 0;
+}
+
 void mimik__edge_antialias(const uint8_t* src, uint32_t width, uint32_t height, uint8_t* luma,
                            uint8_t* dst) {
     const int w = (int)width, h = (int)height;
     int x, y;
+    uint8_t* marks = luma + (size_t)width * height; /* one row, after the luma plane */
     luma_of(src, (size_t)width * height, luma);
     for (y = 0; y < h; ++y) {
         /* src rows go bottom to top, dst rows top to bottom. */
@@ -43,16 +77,33 @@ void mimik__edge_antialias(const uint8_t* src, uint32_t width, uint32_t height, 
         const uint8_t* row_up = luma + (size_t)up * width;
         const uint8_t* row_down = luma + (size_t)down * width;
         uint8_t* out = dst + (size_t)(h - 1 - y) * width * 4u;
-        /* Most pixels are not on an edge: copy the row, then fix the edges. */
+        /* Most pixels are not on an edge: copy the row, mark the edge pixels
+         * in one branch-free pass (the contrast test of the loop below, which
+         * the compiler vectorises), then fix only the marked ones. */
         memcpy(out, src + (size_t)y * width * 4u, (size_t)width * 4u);
+        edge_marks(row, row_up, row_down, w, marks);
         for (x = 0; x < w; ++x) {
-            const int left = x > 0 ? x - 1 : x, right = x + 1 < w ? x + 1 : x;
-            const int m = row[x], n = row_up[x], s = row_down[x], e = row[right], wv = row[left];
-            int lo = m, hi = m, range, horizontal, step_x, step_y, gradient, local, end_n, end_p, i;
+            int left, right, m, n, s, e, wv;
+            int lo, hi, range, horizontal, step_x, step_y, gradient, local, end_n, end_p, i;
             int dev_n = 0, dev_p = 0; /* the pair mean at each end, less the local mean */
             int nw, ne, sw, se;
             float blend, subpixel;
-            const uint8_t* c = src + ((size_t)y * width + (size_t)x) * 4u;
+            const uint8_t* c;
+            if (!marks[x]) {
+                /* Skip runs of unmarked pixels eight at a time. */
+                while (x + 8 < w && !marks_any8(marks + x + 1)) x += 8;
+                continue;
+            }
+            left = x > 0 ? x - 1 : x;
+            right = x + 1 < w ? x + 1 : x;
+            m = row[x];
+            n = row_up[x];
+            s = row_down[x];
+            e = row[right];
+            wv = row[left];
+            lo = m;
+            hi = m;
+            c = src + ((size_t)y * width + (size_t)x) * 4u;
             if (n < lo) lo = n;
             if (s < lo) lo = s;
             if (e < lo) lo = e;
@@ -62,7 +113,6 @@ void mimik__edge_antialias(const uint8_t* src, uint32_t width, uint32_t height, 
             if (e > hi) hi = e;
             if (wv > hi) hi = wv;
             range = hi - lo;
-            if (range < kEdgeMin || (float)range < kEdgeRelative * (float)hi) continue;
             nw = row_up[left];
             ne = row_up[right];
             sw = row_down[left];
