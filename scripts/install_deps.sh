@@ -28,6 +28,7 @@ packages=(
   libglfw3-dev libimgui-dev  # the interactive emotion editor
   doctest-dev              # unit tests
   xvfb xauth               # the editor's headless test
+  parallel                 # GNU parallel: docs/batch.md's one-machine batch line (run by batch.docs)
   clang libclang-rt-14-dev # libFuzzer harness, sanitizers
 )
 

@@ -385,6 +385,49 @@ TEST_CASE("batch.six_rows: three shards bake what one shard bakes; the broken ro
     const Run retry = run({"batch", "heads.jsonl", "--retry-failed", "--shard", "1/3", "-q"}, one);
     CHECK(contains(retry.out, "2 rows: 0 ok, 1 skipped, 1 failed"));
     CHECK(contains(result_lines(one / "heads.results.jsonl").back()["command"], "broken.obj"));
+
+    // The skip is by the stored input hash, not by the files being there: in
+    // the three-shard folder (one/ stays the reference of batch.resume), a row
+    // whose options changed, a row whose glTF is gone and a broken file that
+    // changed are baked again; the unchanged rows are skipped.
+    std::vector<Row> changed = rows;
+    REQUIRE(changed[0].flags[4] == "--nodes");
+    changed[0].flags[5] = "450";
+    write_jsonl(three / "heads.jsonl", changed);
+    fs::remove(three / "out/p1.glb");
+    write_text(three / "broken.obj", "v 0 0 0\nv 1 x 0\nf 1 2 3\n");
+    const Run rerun = run({"batch", "heads.jsonl", "--threads", "1", "-q"}, three);
+    INFO(rerun.out);
+    CHECK(rerun.code == 1);
+    CHECK(contains(rerun.out, "6 rows: 2 ok, 3 skipped, 1 failed"));
+    const std::vector<json> d = result_lines(three / "heads.results.jsonl");
+    REQUIRE(d.size() == 12);
+    std::vector<json> latest(d.begin() + 6, d.end());
+    std::sort(latest.begin(), latest.end(), [](const json& x, const json& y) { return x["row"] < y["row"]; });
+    for (size_t i = 0; i < 6; ++i) {
+        INFO("row " << i << ": " << latest[i].dump());
+        CHECK(latest[i]["row"] == long(i));
+        if (i == 0) {  // other options: another input hash, other bytes
+            CHECK(latest[i]["status"] == "ok");
+            CHECK(latest[i]["input_hash"] != b[i]["input_hash"]);
+            CHECK(latest[i]["output_hash"] != b[i]["output_hash"]);
+        } else if (i == 1) {  // the same input baked again: the same bytes
+            CHECK(latest[i]["status"] == "ok");
+            CHECK(latest[i]["input_hash"] == b[i]["input_hash"]);
+            CHECK(latest[i]["output_hash"] == b[i]["output_hash"]);
+            CHECK(latest[i]["glb_hash"] == b[i]["glb_hash"]);
+        } else if (i == 4) {  // another broken file: baked, not the remembered failure
+            CHECK(latest[i]["status"] == "failed");
+            CHECK(latest[i]["input_hash"] != b[i]["input_hash"]);
+            CHECK(contains(latest[i]["error"], "broken.obj: line 2"));
+            CHECK(contains(latest[i]["command"], "broken.obj"));
+        } else {
+            CHECK(latest[i]["status"] == "skipped");
+            CHECK(latest[i]["output_hash"] == b[i]["output_hash"]);
+        }
+    }
+    CHECK(read_text(three / "out/p1.glb") == read_text(one / "out/p1.glb"));
+    CHECK(temporaries(three).empty());
 }
 
 TEST_CASE("batch.resume: a run killed twice resumes and bakes nothing that had finished") {
@@ -528,6 +571,19 @@ TEST_CASE("batch.docs: the manifests, the local line, the Slurm script and the K
         INFO(line << "\n" << r.out);
         CHECK(r.code == 0);
         check_engine(dir, dir / "heads.results.jsonl");
+    }
+    // One machine: the GNU parallel line as it is (scripts/install_deps.sh installs it).
+    const bool have_parallel = run({"/bin/sh", "-c", "parallel --version | grep -q 'GNU parallel'"}, d).code == 0;
+    if (have_parallel) {
+        const fs::path dir = engine_folder(d, "parallel");
+        const std::string line = doc_block(doc, "local-parallel");
+        const Run r = run({"/bin/sh", "-c", line}, dir, path_env);
+        INFO(line << "\n" << r.out);
+        CHECK(r.code == 0);
+        check_engine(dir, dir / "heads.results.jsonl");
+        CHECK(output_bytes(dir) == output_bytes(d / "local"));
+    } else {
+        MESSAGE("GNU parallel is not installed (scripts/install_deps.sh installs it): its line in docs/batch.md is not run");
     }
     // Slurm: the script, once per array task, with the variables Slurm sets.
     {
