@@ -111,6 +111,12 @@ void print(const char* name, const Figures& f) {
                 f.max_mib);
 }
 
+// The 1-minute load average (how loaded the machine was while it measured).
+double load_average() {
+    double l[1] = {0};
+    return getloadavg(l, 1) == 1 ? l[0] : -1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -159,8 +165,9 @@ int main(int argc, char** argv) {
         std::ofstream(dir / run / "heads.jsonl") << manifest;
     }
     const long cores = sysconf(_SC_NPROCESSORS_ONLN);
-    std::printf("mimik-batch-bench: %d rows (phantom, %d nodes, CT %.2g x %.2g mm%s), %ld cores\n",
-                int(rows * (scan.empty() ? 1 : 2)), nodes, voxel, slice, scan.empty() ? "" : "; and the scan", cores);
+    std::printf("mimik-batch-bench: %d rows (phantom, %d nodes, CT %.2g x %.2g mm%s), %ld cores, load average %.1f\n",
+                int(rows * (scan.empty() ? 1 : 2)), nodes, voxel, slice, scan.empty() ? "" : "; and the scan", cores,
+                load_average());
     std::fflush(stdout);
 
     // A: one shard, two threads per bake.
@@ -188,6 +195,8 @@ int main(int argc, char** argv) {
     print("A  1 shard,  --threads 2 (reference)", a);
     print("B  2 shards side by side, --threads 1 each", b);
     std::printf("B / A heads per hour: %.2fx\n", a.heads_per_hour > 0 ? b.heads_per_hour / a.heads_per_hour : 0.0);
+    std::printf("load average at the end: %.1f (%ld cores; above that, every bake got a share of a core)\n",
+                load_average(), cores);
     if (a_code || b_code || a.failed || b.failed)
         std::printf("warning: failed rows or runs (exit %d, %d); see %s\n", a_code, b_code, dir.c_str());
     if (keep.empty()) fs::remove_all(dir);
