@@ -56,9 +56,57 @@ struct Spline {
     }
 };
 
+// Widens an opening to the hole a mesh really has there (character-tool heads
+// model the palpebral fissure as a hole onto an eye socket; a scan or a CT has
+// the globe's surface in it, continuous with the lids): in each column between
+// the canthi, within a globe radius beyond each margin spline, the lid's edge is
+// the steepest depth step between two adjacent rays, if it is a jump edge: a
+// step of more than kCliffSlope row spacings, steeper than any surface seen at
+// under 80 degrees from the ray (tan 80 = 5.67; the substitute skull's rule for
+// jumps, acquire/scan/substitute_skull.cpp). Skin is not seen that obliquely
+// around the eye (james's deep-set upper lid: at most 3.2 spacings), the wall
+// of a character head's eye hole is (ICT: 6-8). The rays from the spline to
+// the jump are in the hole.
+constexpr double kCliffSlope = 5.67;
+
+int snap_to_hole(const RangeImage& range, GridOpening& o, double globe_radius_mm) {
+    int added = 0;
+    const int n = int(o.upper.size());
+    const int reach = int(std::ceil(globe_radius_mm / range.dy));
+    for (int k = 1; k + 1 < n; ++k) {
+        const int c = o.first_col + k;
+        if (c < 0 || c >= range.cols) continue;
+        // Depth toward the axis; a ray that hits nothing is infinitely deep.
+        auto radius = [&](int r) {
+            const double v = r < 0 || r >= range.rows ? std::nan("") : range.skin_radius(r, c);
+            return std::isfinite(v) ? v : -1e9;
+        };
+        const int top = int(std::ceil(o.upper[size_t(k)])), bottom = int(std::floor(o.lower[size_t(k)]));
+        // Upward: the cliff between row r (hole) and r + 1 (lid).
+        int up = top;
+        double steepest = kCliffSlope * range.dy;
+        for (int r = top; r < top + reach && r + 1 < range.rows; ++r)
+            if (radius(r + 1) - radius(r) > steepest) {
+                steepest = radius(r + 1) - radius(r);
+                up = r + 1;
+            }
+        int down = bottom;
+        steepest = kCliffSlope * range.dy;
+        for (int r = bottom; r > bottom - reach && r - 1 >= 0; --r)
+            if (radius(r - 1) - radius(r) > steepest) {
+                steepest = radius(r - 1) - radius(r);
+                down = r - 1;
+            }
+        added += (up - top) + (bottom - down);
+        if (up > top) o.upper[size_t(k)] = up;  // rows below the lid's first ray are out
+        if (down < bottom) o.lower[size_t(k)] = down;
+    }
+    return added;
+}
+
 }  // namespace
 
-std::vector<GridOpening> eye_openings(const RangeImage& range, std::vector<std::string>* notes) {
+std::vector<GridOpening> eye_openings(const RangeImage& range, std::vector<std::string>* notes, double globe_radius_mm) {
     std::vector<GridOpening> out;
     struct Eye {
         const char* name;
@@ -103,6 +151,12 @@ std::vector<GridOpening> eye_openings(const RangeImage& range, std::vector<std::
             if (notes) notes->push_back(std::string(e.name) + ": closed (the lid margins have no two ray rows between them)");
             continue;
         }
+        if (globe_radius_mm > 0) {
+            const int added = snap_to_hole(range, o, globe_radius_mm);
+            if (added && notes)
+                notes->push_back(std::string(e.name) + ": widened by " + std::to_string(added) +
+                                 " rays to the mesh's own hole (a depth cliff beyond the lid margin)");
+        }
         out.push_back(std::move(o));
     }
     return out;
@@ -128,7 +182,20 @@ Eigen::Vector3d place_eyeball(const Eigen::MatrixXd& V, const LidOpening& eye, c
     const double height = up.y() - mrd1_mm;
     Eigen::Vector3d apex = across * side + depth * f;
     apex.y() = height;
-    return apex - radius_mm * f;
+    Eigen::Vector3d centre = apex - radius_mm * f;
+    // The lids rest on the globe, they are not pierced by it: where a margin
+    // node lies inside the sphere (a lid that recedes faster than the globe's
+    // curve, as on heads whose fissure is a hole), the globe moves back along
+    // the visual axis until every margin node is on or outside it.
+    double back = 0;
+    for (const std::vector<int>* margin : {&eye.upper, &eye.lower})
+        for (int v : *margin) {
+            const Eigen::Vector3d d = node(v) - centre;
+            if (d.squaredNorm() >= radius_mm * radius_mm) continue;
+            const double df = d.dot(f);
+            back = std::max(back, -df + std::sqrt(df * df - d.squaredNorm() + radius_mm * radius_mm));
+        }
+    return centre - back * f;
 }
 
 }  // namespace mimik

@@ -113,7 +113,7 @@ HeadModel build_head_model(const RangeImage& range, const HeadModelOptions& opti
     }
     if (options.eye_openings) {
         std::vector<std::string> notes;
-        ro.openings = eye_openings(range, &notes);
+        ro.openings = eye_openings(range, &notes, options.eyeball_radius_mm);
         for (const std::string& n : notes) progress.info(n);
     }
     const SurfaceMesh regular = regular_mesh(range, ro);

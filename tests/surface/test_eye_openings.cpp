@@ -17,8 +17,8 @@ TEST_SUITE("eye_openings") {
             const Eigen::Matrix3d turn = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitY()).toRotationMatrix();
             const Eigen::Vector3d centre(31, 36, 85);  // head frame: +z front, +y up
             // The corneal reflex (apex) mrd1 under the upper margin's middle, the
-            // margins' middles symmetric about the apex in depth: upper 5 mm in front
-            // of the lower one, as on the ICT head.
+            // margins' middles symmetric about the apex in depth (upper 2 mm in
+            // front of the lower one), every margin node outside the globe.
             const Eigen::Vector3d apex = centre + Eigen::Vector3d(0, 0, R);
             Eigen::MatrixXd V(9, 3);
             LidOpening eye;
@@ -26,10 +26,10 @@ TEST_SUITE("eye_openings") {
             V.row(0) = (apex + Eigen::Vector3d(-14, -0.5, -6)).transpose();
             V.row(1) = (apex + Eigen::Vector3d(14, 1.0, -6)).transpose();
             V.row(2) = (apex + Eigen::Vector3d(-7, 2.5, 0.5)).transpose();
-            V.row(3) = (apex + Eigen::Vector3d(0, mrd1, 2.5)).transpose();  // upper middle
+            V.row(3) = (apex + Eigen::Vector3d(0, mrd1, 1.0)).transpose();  // upper middle
             V.row(4) = (apex + Eigen::Vector3d(7, 3.0, 0.5)).transpose();
             V.row(5) = (apex + Eigen::Vector3d(-7, -4.0, -2.5)).transpose();
-            V.row(6) = (apex + Eigen::Vector3d(0, -5.5, -2.5)).transpose();  // lower middle
+            V.row(6) = (apex + Eigen::Vector3d(0, -5.5, -1.0)).transpose();  // lower middle
             V.row(7) = (apex + Eigen::Vector3d(7, -4.5, -3.0)).transpose();
             V.row(8) = (apex + Eigen::Vector3d(30, 30, -40)).transpose();  // other skin: ignored
             eye.upper = {0, 2, 3, 4, 1};
@@ -40,5 +40,114 @@ TEST_SUITE("eye_openings") {
             const Eigen::Vector3d expected = turn * centre;
             CHECK((c - expected).norm() < 1e-9);
         }
+    }
+}
+
+#include "surface/lip_contact_cut.hpp"
+#include "synthetic_range_image.hpp"
+
+namespace {
+
+// A right eye drawn on the skin sphere of the synthetic head: canthi on row 30
+// at columns c0 and c0 + 10, the upper contour on row 32.2, the lower on 28.3
+// (rows strictly between are the opening: 29..32).
+RangeImage eye_head() {
+    mimik::test::SphereSpec spec;
+    spec.dy = 1.5;
+    spec.dtheta_deg = 1;
+    spec.y_min = -45;
+    spec.y_max = 75;
+    RangeImage r = mimik::test::sphere_in_sphere(spec);
+    const int c0 = 170;
+    auto at = [&](double row, double col) {
+        const double th = r.theta0 + col * r.dtheta, y = r.y0 + row * r.dy;
+        const double rad = mimik::test::ray_radius(spec.skin_mm, y);
+        return Eigen::Vector3d(r.axis_x + rad * std::sin(th), y, r.axis_z + rad * std::cos(th));
+    };
+    r.landmarks["ibug_36"] = at(30, c0);
+    r.landmarks["ibug_37"] = at(32.2, c0 + 3);
+    r.landmarks["ibug_38"] = at(32.2, c0 + 7);
+    r.landmarks["ibug_39"] = at(30, c0 + 10);
+    r.landmarks["ibug_40"] = at(28.3, c0 + 7);
+    r.landmarks["ibug_41"] = at(28.3, c0 + 3);
+    return r;
+}
+
+}  // namespace
+
+TEST_SUITE("eye_openings") {
+    TEST_CASE("eye_openings: widened to the mesh's own hole, not over steep skin") {
+        const double globe = 11.85;
+        // Continuous skin (a scan, a CT): the splines' opening (through the
+        // contour points, rows 32.2 and 28.3 at columns 3 and 7).
+        const std::vector<GridOpening> splines = eye_openings(eye_head(), nullptr, 0);
+        REQUIRE(splines.size() == 1);
+        CHECK(splines[0].name == "eye_r");
+        CHECK(splines[0].upper[3] == doctest::Approx(32.2).epsilon(1e-3));
+        CHECK(splines[0].lower[7] == doctest::Approx(28.3).epsilon(1e-3));
+        {
+            const std::vector<GridOpening> o = eye_openings(eye_head(), nullptr, globe);
+            REQUIRE(o.size() == 1);
+            CHECK(o[0].upper == splines[0].upper);
+            CHECK(o[0].lower == splines[0].lower);
+        }
+        // A hole onto a socket 25 mm deep, one row taller than the splines on
+        // each side (rows 28..33) between the canthi: its rows are the opening.
+        {
+            RangeImage r = eye_head();
+            for (int c = 171; c <= 179; ++c)
+                for (int row = 28; row <= 33; ++row) r.skin_radius(row, c) -= 25;
+            std::vector<std::string> notes;
+            const std::vector<GridOpening> o = eye_openings(r, &notes, globe);
+            REQUIRE(o.size() == 1);
+            for (size_t k = 1; k + 1 < o[0].upper.size(); ++k) {
+                INFO("column " << o[0].first_col + int(k));
+                // The rays left out (strictly between the margins): rows 28..33.
+                CHECK(int(std::ceil(o[0].upper[k])) - 1 == 33);
+                CHECK(int(std::floor(o[0].lower[k])) + 1 == 28);
+            }
+            bool said = false;
+            for (const std::string& n : notes) said = said || n.find("eye_r: widened by") != std::string::npos;
+            CHECK(said);
+            // Without a globe radius the splines stay.
+            CHECK(eye_openings(r, nullptr, 0)[0].upper == splines[0].upper);
+        }
+        // Skin receding steeply but seen at under 80 degrees (4 mm per 1.5 mm
+        // row, 70 degrees: a deep-set upper lid) is lid, not hole.
+        {
+            RangeImage r = eye_head();
+            for (int c = 171; c <= 179; ++c)
+                for (int row = 28; row <= 33; ++row) r.skin_radius(row, c) -= 4.0 * std::min(row - 27, 34 - row);
+            const std::vector<GridOpening> o = eye_openings(r, nullptr, globe);
+            REQUIRE(o.size() == 1);
+            CHECK(o[0].upper == splines[0].upper);
+            CHECK(o[0].lower == splines[0].lower);
+        }
+    }
+
+    // Margins that recede faster than the globe's curve (a hole's rim): the
+    // globe moves back along the visual axis until no margin node is inside it.
+    TEST_CASE("place_eyeball: the lids are not pierced by the globe") {
+        const double R = 11.85, mrd1 = 4.25;
+        const Eigen::Vector3d centre(31, 36, 85), apex = centre + Eigen::Vector3d(0, 0, R);
+        Eigen::MatrixXd V(8, 3);
+        LidOpening eye;
+        V.row(0) = (apex + Eigen::Vector3d(-14, -0.5, -6)).transpose();
+        V.row(1) = (apex + Eigen::Vector3d(14, 1.0, -6)).transpose();
+        V.row(2) = (apex + Eigen::Vector3d(-7, 2.5, -6.0)).transpose();  // 6 mm back: inside the globe placed by the middles
+        V.row(3) = (apex + Eigen::Vector3d(0, mrd1, 2.5)).transpose();
+        V.row(4) = (apex + Eigen::Vector3d(7, 3.0, 0.5)).transpose();
+        V.row(5) = (apex + Eigen::Vector3d(-7, -4.0, -2.5)).transpose();
+        V.row(6) = (apex + Eigen::Vector3d(0, -5.5, -2.5)).transpose();
+        V.row(7) = (apex + Eigen::Vector3d(7, -4.5, -3.0)).transpose();
+        eye.upper = {0, 2, 3, 4, 1};
+        eye.lower = {0, 5, 6, 7, 1};
+        const Eigen::Vector3d c = place_eyeball(V, eye, Eigen::Vector3d::UnitZ(), R, mrd1);
+        // Moved straight back, and just far enough: the nearest margin node on the sphere.
+        CHECK((c - centre).head<2>().norm() < 1e-12);
+        CHECK(c.z() < centre.z() - 1);
+        double nearest = 1e9;
+        for (int v = 0; v < 8; ++v) nearest = std::min(nearest, (V.row(v).transpose() - c).norm());
+        CHECK(nearest == doctest::Approx(R).epsilon(1e-9));
     }
 }

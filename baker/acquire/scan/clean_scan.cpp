@@ -38,14 +38,14 @@ constexpr double kLayerFraction = 0.015;
 constexpr double kSlabFraction = 0.02;
 
 template <typename Note>
-void remove_helpers(const ScanMesh& mesh, std::vector<char>& keep, std::vector<int>& parent,
+void remove_helpers(const ScanMesh& mesh, std::vector<char>& keep, const std::vector<int>& component,
                     const std::map<int, double>& comp_area, const Note& note) {
     int skin = -1;
     double best = -1;
     int kept = 0;
     for (const auto& [root, area] : comp_area) {
         bool any = false;
-        for (long f = 0; f < mesh.F.rows() && !any; ++f) any = keep[size_t(f)] && find_root(parent, mesh.F(f, 0)) == root;
+        for (long f = 0; f < mesh.F.rows() && !any; ++f) any = keep[size_t(f)] && component[size_t(f)] == root;
         if (!any) continue;
         ++kept;
         if (area > best) { best = area; skin = root; }
@@ -55,7 +55,7 @@ void remove_helpers(const ScanMesh& mesh, std::vector<char>& keep, std::vector<i
     std::vector<Eigen::Vector3i> skin_faces;
     for (long f = 0; f < mesh.F.rows(); ++f) {
         if (!keep[size_t(f)]) continue;
-        root_of[size_t(f)] = find_root(parent, mesh.F(f, 0));
+        root_of[size_t(f)] = component[size_t(f)];
         if (root_of[size_t(f)] == skin) skin_faces.push_back(mesh.F.row(f).transpose());
     }
     Eigen::MatrixXi SF(long(skin_faces.size()), 3);
@@ -211,6 +211,9 @@ void clean_scan(ScanMesh& mesh, double min_area_fraction, std::vector<std::strin
     if (duplicates) note("duplicate faces: " + std::to_string(duplicates));
 
     // 4. Non-manifold edges: an edge keeps its first two faces, larger ones first.
+    //    The edge stays a cut between parts (step 5): a sheet welded onto the
+    //    skin along a line (eyelashes, tear films and lid occlusion meshes of
+    //    character-tool heads, sharing the lid margin's vertices) is its own part.
     std::vector<double> area(size_t(mesh.F.rows()), 0);
     for (long f = 0; f < mesh.F.rows(); ++f) {
         const Eigen::Vector3d pa = mesh.V.row(mesh.F(f, 0)).transpose(), pb = mesh.V.row(mesh.F(f, 1)).transpose(),
@@ -220,44 +223,49 @@ void clean_scan(ScanMesh& mesh, double min_area_fraction, std::vector<std::strin
     std::vector<int> by_area(size_t(mesh.F.rows()));
     std::iota(by_area.begin(), by_area.end(), 0);
     std::stable_sort(by_area.begin(), by_area.end(), [&](int x, int y) { return area[size_t(x)] > area[size_t(y)]; });
-    std::map<std::pair<int, int>, int> edge_faces;
+    auto edge = [&](long f, int c) {
+        const int a = mesh.F(f, c), b = mesh.F(f, (c + 1) % 3);
+        return std::make_pair(std::min(a, b), std::max(a, b));
+    };
+    std::map<std::pair<int, int>, std::vector<int>> edge_faces;  // kept faces in order, at most 2
+    std::map<std::pair<int, int>, int> edge_uses;               // all faces that use the edge
     int non_manifold = 0;
     for (int f : by_area) {
         if (!keep[size_t(f)]) continue;
         bool ok = true;
-        std::pair<int, int> e[3];
         for (int c = 0; c < 3; ++c) {
-            const int a = mesh.F(f, c), b = mesh.F(f, (c + 1) % 3);
-            e[c] = {std::min(a, b), std::max(a, b)};
-            auto it = edge_faces.find(e[c]);
-            if (it != edge_faces.end() && it->second >= 2) ok = false;
+            const auto e = edge(f, c);
+            ++edge_uses[e];
+            auto it = edge_faces.find(e);
+            if (it != edge_faces.end() && it->second.size() >= 2) ok = false;
         }
         if (!ok) {
             keep[size_t(f)] = 0;
             ++non_manifold;
             continue;
         }
-        for (int c = 0; c < 3; ++c) ++edge_faces[e[c]];
+        for (int c = 0; c < 3; ++c) edge_faces[edge(f, c)].push_back(f);
     }
     if (non_manifold) note("faces on non-manifold edges: " + std::to_string(non_manifold));
 
-    // 5. Connected components (through shared vertices) by area.
-    std::vector<int> parent(static_cast<size_t>(nv));
+    // 5. Connected parts by area: faces joined across the edges two kept faces
+    //    share and no third face used (a shared corner alone does not join).
+    std::vector<int> parent(size_t(mesh.F.rows()));
     std::iota(parent.begin(), parent.end(), 0);
-    for (long f = 0; f < mesh.F.rows(); ++f) {
-        if (!keep[size_t(f)]) continue;
-        const int r0 = find_root(parent, mesh.F(f, 0));
-        for (int c = 1; c < 3; ++c) {
-            const int r = find_root(parent, mesh.F(f, c));
-            if (r != r0) parent[size_t(r)] = r0;
-        }
+    for (const auto& [e, faces] : edge_faces) {
+        if (faces.size() != 2 || edge_uses[e] != 2) continue;
+        const int r0 = find_root(parent, faces[0]), r1 = find_root(parent, faces[1]);
+        if (r0 != r1) parent[size_t(r1)] = r0;
     }
+    std::vector<int> component(size_t(mesh.F.rows()), -1);
+    for (long f = 0; f < mesh.F.rows(); ++f)
+        if (keep[size_t(f)]) component[size_t(f)] = find_root(parent, int(f));
     std::map<int, double> comp_area;
     std::map<int, int> comp_faces;
     double total = 0;
     for (long f = 0; f < mesh.F.rows(); ++f) {
         if (!keep[size_t(f)]) continue;
-        const int r = find_root(parent, mesh.F(f, 0));
+        const int r = component[size_t(f)];
         comp_area[r] += area[size_t(f)];
         comp_faces[r] += 1;
         total += area[size_t(f)];
@@ -268,8 +276,7 @@ void clean_scan(ScanMesh& mesh, double min_area_fraction, std::vector<std::strin
     double small_area = 0;
     for (long f = 0; f < mesh.F.rows(); ++f) {
         if (!keep[size_t(f)]) continue;
-        const int r = find_root(parent, mesh.F(f, 0));
-        if (comp_area[r] < min_area_fraction * largest) keep[size_t(f)] = 0;
+        if (comp_area[component[size_t(f)]] < min_area_fraction * largest) keep[size_t(f)] = 0;
     }
     for (const auto& c : comp_area)
         if (c.second < min_area_fraction * largest) {
@@ -288,7 +295,7 @@ void clean_scan(ScanMesh& mesh, double min_area_fraction, std::vector<std::strin
     //    border, so a scan fragment beside the skin stays) and flat slabs (the
     //    thinnest principal extent under kSlabFraction of the widest). Neither is
     //    skin; left in, a layer outside the skin is what the rays see.
-    remove_helpers(mesh, keep, parent, comp_area, note);
+    remove_helpers(mesh, keep, component, comp_area, note);
 
     const long before = nv;
     keep_faces(mesh, keep);

@@ -164,6 +164,55 @@ TEST_CASE("scan.cleanup: counts of what is removed") {
     CHECK(m.V.rows() == 2 + 19 * 40);
 }
 
+// Character-tool heads weld their eyelash, tear-film and lid-occlusion sheets
+// onto the skin along the lid margin: they share the margin's vertices (as
+// separate copies, welded by the cleanup) and its edges, so a part found
+// through shared corners would hold them. Parts join across manifold edges only.
+TEST_CASE("scan.cleanup: a sheet welded on along a seam or touching at a corner is a part of its own") {
+    const int rings = 20, segments = 40;
+    ScanMesh skin = sphere_mesh(Eigen::Vector3d::Zero(), 100, rings, segments);
+    const long skin_faces = skin.F.rows();
+    auto ring_vertex = [&](int i, int j) { return 2 + (i - 1) * segments + ((j % segments) + segments) % segments; };
+    // A "lash" strip: 8 quads standing out of ring 10 over segments 0..8, its
+    // root row copies of the ring's vertices (the skin's edges between them
+    // become edges of three faces), its free row 12 mm outside.
+    ScanMesh lash;
+    lash.V.resize(18, 3);
+    for (int j = 0; j <= 8; ++j) {
+        const Eigen::Vector3d p = skin.V.row(ring_vertex(10, j)).transpose();
+        lash.V.row(j) = p.transpose();
+        lash.V.row(9 + j) = (p * 1.12 + Eigen::Vector3d(0, 3, 0)).transpose();
+    }
+    lash.F.resize(16, 3);
+    for (int j = 0; j < 8; ++j) {
+        lash.F.row(2 * j) << j, j + 1, 9 + j;
+        lash.F.row(2 * j + 1) << j + 1, 10 + j, 9 + j;
+    }
+    // A flap touching the skin at one corner only (a copy of a vertex of ring 5).
+    ScanMesh flap;
+    flap.V.resize(3, 3);
+    const Eigen::Vector3d q = skin.V.row(ring_vertex(5, 20)).transpose();
+    flap.V << q.transpose(), (q * 1.1).transpose(), (q * 1.1 + Eigen::Vector3d(0, 8, 0)).transpose();
+    flap.F.resize(1, 3);
+    flap.F << 0, 1, 2;
+    ScanMesh m = merge(merge(skin, lash), flap);
+    std::vector<std::string> removed;
+    clean_scan(m, 0.05, &removed);
+    std::string all;
+    for (const auto& r : removed) all += r + "\n";
+    INFO(all);
+    // The strip's 8 root faces stand on skin edges, each then used three times:
+    // dropped as the third face; the strip's other 8 faces touch the skin and
+    // each other at corners only, so they are 8 parts, the flap a 9th, all
+    // removed. Joined through corners, they would have stayed with the skin.
+    CHECK(all.find("merged duplicate vertices: 10\n") != std::string::npos);
+    CHECK(all.find("faces on non-manifold edges: 8\n") != std::string::npos);
+    CHECK(all.find("small components (eyes, teeth, hair bits, noise): 9 with 9 faces") != std::string::npos);
+    CHECK(m.F.rows() == skin_faces);
+    CHECK(m.V.rows() == skin.V.rows());
+    CHECK((m.V.rowwise().norm().array() - 100).abs().maxCoeff() < 1e-9);  // only the sphere is left
+}
+
 TEST_CASE("scan.landmarks: LJSON label masks, CSV, named JSON") {
     // Labels in a non-standard order: the masks, not the order, say which is which.
     std::string pts;
