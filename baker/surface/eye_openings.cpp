@@ -64,8 +64,8 @@ struct Spline {
 // step of more than kCliffSlope row spacings, steeper than any surface seen at
 // under 80 degrees from the ray (tan 80 = 5.67; the substitute skull's rule for
 // jumps, acquire/scan/substitute_skull.cpp). Skin is not seen that obliquely
-// around the eye (james's deep-set upper lid: at most 3.2 spacings), the wall
-// of a character head's eye hole is (ICT: 6-8). The rays from the spline to
+// around the eye (james's deep-set upper lid: at most 3.4 spacings), the wall
+// of a character head's eye hole is (ICT: 6-19). The rays from the spline to
 // the jump are in the hole.
 constexpr double kCliffSlope = 5.67;
 

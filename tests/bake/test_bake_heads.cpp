@@ -17,6 +17,7 @@
 #include "acquire/volume/scan_volume.hpp"
 #include "acquire/scan/scan.hpp"
 
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -51,7 +52,8 @@ void check_measured_motion(const HeadModel& head, const ExpressionBake& b, doubl
         if (b.au_names[i] != "AU45") continue;
         for (const LidOpening& eye : head.eyes) {
             const double gap = lid_gap_mm(head, eye, b.au_fields[i]);
-            std::printf("  AU45 %s lid gap %.2f mm\n", eye.name.c_str(), gap);
+            const double rest = lid_gap_mm(head, eye, Eigen::MatrixXd::Zero(head.V.rows(), 3));
+            std::printf("  AU45 %s lid gap %.2f mm (at rest %.2f mm)\n", eye.name.c_str(), gap, rest);
             CHECK(gap < 1.0);
         }
     }
@@ -136,16 +138,21 @@ TEST_CASE("heads: the ICT-FaceKit head, not calibrated on") {
     // follows 76 % (its whole neck, held by the skull, pulls the chin's skin
     // back); the lids meet, but the upper one travels 12.4 / 13.0 mm against
     // Jorge's 6.9 .. 11.3: this head's fissure is a hole onto its eye sockets,
-    // 11.5 mm tall between the first lid rays above and below it on the 1.5 mm
-    // ray grid (its landmarks' contour: 8.6 mm), and closing spans all of it.
+    // 11.6 mm between the first lid rays above and below it on the 1.5 mm ray
+    // grid (its landmarks' contours: 8.6 mm; both printed), and closing spans it.
     const ExpressionBake b = bake_and_check(head, 3.0, 15.0, 0.75, 13.5);
     const MotionReport r = motion_report(head, b, default_facial_motion());
     const MeasuredCheck* frown = row(r, "frown");
     REQUIRE(frown);
     CHECK(frown->within);
-    // The brow raise, 7.7 mm against Jorge's 8.1 .. 13.1, moves by 1.5-2 mm
-    // with the shape of the lid openings below it (9.3-10.0 with openings one
-    // ray taller): a regression bound.
+    // The fissure between the landmarks' contours (iBUG 37/38 over 41/40 and
+    // 43/44 over 47/46), for the lid gap at rest printed above.
+    for (const auto& [a, b2, c, d] : {std::array<const char*, 4>{"ibug_37", "ibug_38", "ibug_41", "ibug_40"},
+                                      std::array<const char*, 4>{"ibug_43", "ibug_44", "ibug_47", "ibug_46"}})
+        if (head.landmarks.count(a) && head.landmarks.count(b2) && head.landmarks.count(c) && head.landmarks.count(d))
+            std::printf("  landmark fissure %s-%s over %s-%s: %.1f mm\n", a, b2, c, d,
+                        (0.5 * (head.landmarks.at(a) + head.landmarks.at(b2)) - 0.5 * (head.landmarks.at(c) + head.landmarks.at(d))).norm());
+    // The brow raise, 7.7 mm against Jorge's 8.1 .. 13.1: a regression bound.
     const MeasuredCheck* raise = row(r, "maximal brow raise");
     REQUIRE(raise);
     for (const auto& [point, mm] : raise->values) CHECK(mm >= 7.0);

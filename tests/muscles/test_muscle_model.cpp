@@ -54,8 +54,8 @@ TEST_CASE("Theta1 (Koch et al. 1998) at points worked out by hand") {
 }
 
 TEST_CASE("Theta2 (Koch et al. 1998) at points worked out by hand") {
-    // 1/2 (cos(pi gamma^1.8) + 1)
-    CHECK(kLateralFalloffExponent == 1.8);
+    // 1/2 (cos(pi gamma^1.8) + 1), the paper's exponent written out here, not
+    // read from the code's constant.
     CHECK(linear_theta2(0.0) == 1.0);
     CHECK(linear_theta2(0.5) == doctest::Approx(0.5 * (std::cos(M_PI * std::pow(0.5, 1.8)) + 1)).epsilon(1e-15));
     CHECK(linear_theta2(0.5) == doctest::Approx(0.8099482313452906).epsilon(1e-14));
