@@ -211,9 +211,9 @@ void clean_scan(ScanMesh& mesh, double min_area_fraction, std::vector<std::strin
     if (duplicates) note("duplicate faces: " + std::to_string(duplicates));
 
     // 4. Non-manifold edges: an edge keeps its first two faces, larger ones first.
-    //    The edge stays a cut between parts (step 5): a sheet welded onto the
+    //    The edge stays a seam between parts (step 5): a sheet welded onto the
     //    skin along a line (eyelashes, tear films and lid occlusion meshes of
-    //    character-tool heads, sharing the lid margin's vertices) is its own part.
+    //    character-tool heads, sharing the lid margin's edges) is its own part.
     std::vector<double> area(size_t(mesh.F.rows()), 0);
     for (long f = 0; f < mesh.F.rows(); ++f) {
         const Eigen::Vector3d pa = mesh.V.row(mesh.F(f, 0)).transpose(), pb = mesh.V.row(mesh.F(f, 1)).transpose(),
@@ -249,13 +249,33 @@ void clean_scan(ScanMesh& mesh, double min_area_fraction, std::vector<std::strin
     if (non_manifold) note("faces on non-manifold edges: " + std::to_string(non_manifold));
 
     // 5. Connected parts by area: faces joined across the edges two kept faces
-    //    share and no third face used (a shared corner alone does not join).
+    //    share; then, through shared corners, the pieces that have no face on a
+    //    non-manifold seam (an edge a third face used). A sheet welded onto the
+    //    skin along a seam stays a part of its own, a scan's fold touching it at
+    //    a corner joins it.
     std::vector<int> parent(size_t(mesh.F.rows()));
     std::iota(parent.begin(), parent.end(), 0);
-    for (const auto& [e, faces] : edge_faces) {
-        if (faces.size() != 2 || edge_uses[e] != 2) continue;
-        const int r0 = find_root(parent, faces[0]), r1 = find_root(parent, faces[1]);
+    auto join = [&](int a, int b) {
+        const int r0 = find_root(parent, a), r1 = find_root(parent, b);
         if (r0 != r1) parent[size_t(r1)] = r0;
+    };
+    for (const auto& [e, faces] : edge_faces)
+        if (faces.size() == 2 && edge_uses[e] == 2) join(faces[0], faces[1]);
+    std::vector<char> seamed(size_t(mesh.F.rows()), 0);  // by piece root
+    for (long f = 0; f < mesh.F.rows(); ++f)
+        if (keep[size_t(f)])
+            for (int c = 0; c < 3; ++c)
+                if (edge_uses[edge(f, c)] > 2) seamed[size_t(find_root(parent, int(f)))] = 1;
+    std::vector<int> piece(size_t(mesh.F.rows()));
+    for (long f = 0; f < mesh.F.rows(); ++f) piece[size_t(f)] = find_root(parent, int(f));
+    std::vector<int> first_face(size_t(nv), -1);
+    for (long f = 0; f < mesh.F.rows(); ++f) {
+        if (!keep[size_t(f)] || seamed[size_t(piece[size_t(f)])]) continue;
+        for (int c = 0; c < 3; ++c) {
+            const int v = mesh.F(f, c);
+            if (first_face[size_t(v)] < 0) first_face[size_t(v)] = int(f);
+            else join(first_face[size_t(v)], int(f));
+        }
     }
     std::vector<int> component(size_t(mesh.F.rows()), -1);
     for (long f = 0; f < mesh.F.rows(); ++f)

@@ -168,7 +168,7 @@ TEST_CASE("scan.cleanup: counts of what is removed") {
 // onto the skin along the lid margin: they share the margin's vertices (as
 // separate copies, welded by the cleanup) and its edges, so a part found
 // through shared corners would hold them. Parts join across manifold edges only.
-TEST_CASE("scan.cleanup: a sheet welded on along a seam or touching at a corner is a part of its own") {
+TEST_CASE("scan.cleanup: a sheet welded on along a seam is a part of its own") {
     const int rings = 20, segments = 40;
     ScanMesh skin = sphere_mesh(Eigen::Vector3d::Zero(), 100, rings, segments);
     const long skin_faces = skin.F.rows();
@@ -188,7 +188,8 @@ TEST_CASE("scan.cleanup: a sheet welded on along a seam or touching at a corner 
         lash.F.row(2 * j) << j, j + 1, 9 + j;
         lash.F.row(2 * j + 1) << j + 1, 10 + j, 9 + j;
     }
-    // A flap touching the skin at one corner only (a copy of a vertex of ring 5).
+    // A flap touching the skin at one corner (a copy of a vertex of ring 5):
+    // the skin has a seam (the lash's), so the flap is a part of its own too.
     ScanMesh flap;
     flap.V.resize(3, 3);
     const Eigen::Vector3d q = skin.V.row(ring_vertex(5, 20)).transpose();
@@ -202,15 +203,20 @@ TEST_CASE("scan.cleanup: a sheet welded on along a seam or touching at a corner 
     for (const auto& r : removed) all += r + "\n";
     INFO(all);
     // The strip's 8 root faces stand on skin edges, each then used three times:
-    // dropped as the third face; the strip's other 8 faces touch the skin and
-    // each other at corners only, so they are 8 parts, the flap a 9th, all
-    // removed. Joined through corners, they would have stayed with the skin.
+    // dropped as the third face; the strip's other 8 faces touch the skin at
+    // the seam's corners only (one part, joined at their free corners) and are
+    // removed, with the flap. Joined through corners, they would have stayed.
     CHECK(all.find("merged duplicate vertices: 10\n") != std::string::npos);
     CHECK(all.find("faces on non-manifold edges: 8\n") != std::string::npos);
-    CHECK(all.find("small components (eyes, teeth, hair bits, noise): 9 with 9 faces") != std::string::npos);
+    CHECK(all.find("small components (eyes, teeth, hair bits, noise): 2 with 9 faces") != std::string::npos);
     CHECK(m.F.rows() == skin_faces);
     CHECK(m.V.rows() == skin.V.rows());
     CHECK((m.V.rowwise().norm().array() - 100).abs().maxCoeff() < 1e-9);  // only the sphere is left
+    // Without the lash (no seam anywhere), the flap's corner joins it to the
+    // skin: a scan's fold stays.
+    ScanMesh folded = merge(skin, flap);
+    clean_scan(folded, 0.05, nullptr);
+    CHECK(folded.F.rows() == skin_faces + 1);
 }
 
 TEST_CASE("scan.landmarks: LJSON label masks, CSV, named JSON") {
