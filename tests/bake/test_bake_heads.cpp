@@ -138,8 +138,9 @@ TEST_CASE("heads: the ICT-FaceKit head, not calibrated on") {
     // follows 76 % (its whole neck, held by the skull, pulls the chin's skin
     // back); the lids meet, but the upper one travels 12.4 / 13.0 mm against
     // Jorge's 6.9 .. 11.3: this head's fissure is a hole onto its eye sockets,
-    // 11.6 mm between the first lid rays above and below it on the 1.5 mm ray
-    // grid (its landmarks' contours: 8.6 mm; both printed), and closing spans it.
+    // 12.4 / 12.9 mm between the first lid rays above and below it on the
+    // 1.5 mm ray grid (its detected landmarks' contours: 10.0 mm; both
+    // printed), and closing spans it.
     const ExpressionBake b = bake_and_check(head, 3.0, 15.0, 0.75, 13.5);
     const MotionReport r = motion_report(head, b, default_facial_motion());
     const MeasuredCheck* frown = row(r, "frown");
