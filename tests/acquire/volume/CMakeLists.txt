@@ -1,6 +1,7 @@
 # Tests of the volume acquisition (baker/acquire/volume): doctest programs.
 # test_canny and test_scan_synthetic draw pictures through the preview library.
-foreach(name volume_io volume_hostile tissue_hu canny registration scan_synthetic phantom_scan orient_volume)
+foreach(name volume_io volume_hostile tissue_hu canny registration scan_synthetic phantom_scan orient_volume
+             scan_threads)
   add_executable(test_acquire_${name} test_${name}.cpp)
   target_link_libraries(test_acquire_${name} PRIVATE mimik_acquire_volume doctest::doctest)
   target_compile_options(test_acquire_${name} PRIVATE ${MIMIK_CXX_WARNINGS})
