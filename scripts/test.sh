@@ -5,18 +5,22 @@
 # With --ci (what .ci/run calls) it also runs, each step timed (the summary at
 # the end; the figures measured are in README.md, "Tests and benchmarks"):
 #   sanitizers  one clang build with AddressSanitizer + UndefinedBehaviorSanitizer
-#               (+ libFuzzer coverage): the runtime's tests, the baker's readers
-#               and core (scan, volume and JSON readers on hostile bytes, the
-#               fuzz corpora, parallel_for, the writer); the same build makes
-#               the four fuzzers
+#               (+ libFuzzer coverage) of every program of the baker and the
+#               runtime, and every ctest test of it but the bakes of whole heads
+#               and the unit tests over 5 s in Release (both listed by name
+#               below, with their times): the runtime, core, the readers on
+#               hostile bytes and the fuzz corpora, scan and volume units, FEM,
+#               surface, tissue, muscles, export, write, batch and CLI flag
+#               tests; the same build makes the four fuzzers
 #   threads     a ThreadSanitizer build of core: parallel_for (exceptions,
 #               stopping, the shared state)
 #   scalar      the runtime with the scalar blend path forced
 #   fuzzing     the four libFuzzer harnesses (scripts/fuzz.sh), 30 s each
-# --long (with --ci) adds what does not fit CI's budget: the ThreadSanitizer
-# build of the threaded acquisition stages (phantom CT, ray casting, tissue
-# layers; about 100 more files to compile) and MIMIK_FUZZ_SECONDS (default
-# 600) of fuzzing per harness.
+# --long (with --ci) adds what does not fit CI's budget: the sanitizer unit
+# tests over 5 s, the ThreadSanitizer build of the threaded acquisition stages
+# (the coarse phantom scanned with 1-3 threads, head mask, back of the head,
+# phantom CT, ray casting, tissue layers) and MIMIK_FUZZ_SECONDS (default 600)
+# of fuzzing per harness.
 # Budget: all of .ci/run under ~45 min on a loaded 2-core machine.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -64,14 +68,45 @@ if [ "$ci" = 1 ]; then
   san="$here/build-fuzz"
   step "sanitizers: build (clang ASan+UBSan)"
   MIMIK_FUZZ_BUILD_DIR="$san" "$here/scripts/fuzz.sh" --build-only
-  san_targets=(test_runtime mimik-bench test_core replay-fuzz-scan replay-fuzz-volume replay-fuzz-json
-               test_readers_hostile test_scan_unit test_acquire_volume_io test_acquire_volume_hostile
-               test_acquire_tissue_hu test_write)
-  cmake --build "$san" --target "${san_targets[@]}" -j 2
+  cmake --build "$san" -j 2  # every program of the baker and the runtime, instrumented
   step "sanitizers: ctest"
-  (cd "$san" && LSAN_OPTIONS="suppressions=$here/tests/acquire/volume/fuzz/lsan.supp:print_suppressions=0" \
-     ctest --output-on-failure -j 2 \
-       -R '^(runtime\.|core\.|scan\.(unit|readers_hostile|fuzz_corpus)$|acquire\.(volume_hostile|tissue_hu|fuzz_corpus)$|write\.)')
+  # Every ctest test of that build (the baker's and the runtime's) but these
+  # (ctest -E, by name). Under ASan+UBSan a test runs about 11 x its Release
+  # time here (acquire.registration: 8.6 s Release, 95 s instrumented, loaded
+  # 2-core machine, load 11); the times below are Release, same machine.
+  # Never under the sanitizers: the bakes of whole heads, each an hour or more
+  # instrumented (and docs.commands, which runs every program of the README).
+  san_skip=(
+    'bake\.phantom' 'bake\.james' 'bake\.ict' 'bake\.calibration'         # 59, 38, 74, 85 s
+    'scan\.james' 'scan\.landmarks'                       # 507, 436 s
+    'acquire\.scan_synthetic' 'acquire\.phantom_scan' 'acquire\.clinical_ct' 'acquire\.range_cleanup'  # 81, 58, 65, 29 s
+    'acquire\.volume_io'                            # 51 s; its readers' cases run below
+    'tissue\.phantom' 'tissue\.scan_james'                  # 35, 21 s
+    'batch\.manifest' 'batch\.same_bytes' 'batch\.six_rows' 'batch\.resume' 'batch\.docs'  # 12, 39, 54, 57, 29 s: bakes
+    'cli\.maps' 'cli\.demo' 'cli\.demo_gltf_validator'          # 33, 13 s: bakes (the validator needs cli.demo's file)
+    'docs\.commands'                                # 186 s
+    # The consumer is built without the sanitizer runtime (this build sets the
+    # flags in CMAKE_*_FLAGS, not MIMIK_SANITIZE): not a test of instrumented code.
+    'install\.consumer'
+  )
+  # Only with --long: the unit tests over 5 s in Release (about a minute or more
+  # instrumented each, about 17 min together at -j 2 by the factor above).
+  san_long=(
+    'fem\.nonlinear' 'fem\.anisotropic'                  # 33, 7 s
+    'tissue\.head_model' 'tissue\.anisotropy' 'tissue\.springs'       # 32, 16, 7 s
+    'surface\.back_of_head'                         # 7 s
+    'acquire\.registration' 'acquire\.orient_volume' 'acquire\.scan_threads'  # 8.6 s (95 s instrumented), 7.5, 14.5 s
+    'bake\.synthetic' 'bake\.previews' 'bake\.blendshapes'        # 8, 9, 18 s
+    'cli\.interrupt_bake' 'cli\.config_override'         # 11, 11 s: small bakes
+  )
+  [ "$long" = 1 ] || san_skip+=("${san_long[@]}")
+  # (One group only: CMake's regular expressions allow ten.)
+  san_skip_re="^($(IFS='|'; echo "${san_skip[*]}"))\$"
+  # The leaks known inside Debian's libraries: teem's (the volume readers) and
+  # OSMesa's (mimik-bake render, the CLI tests); each file says why.
+  cat "$here/tests/acquire/volume/fuzz/lsan.supp" "$here/tests/render/lsan.supp" >"$san/lsan.supp"
+  (cd "$san" && LSAN_OPTIONS="suppressions=$san/lsan.supp:print_suppressions=0" \
+     ctest --output-on-failure -j 2 -E "$san_skip_re")
   # The volume readers on valid files (NRRD, NIfTI, DICOM round trips, errors);
   # not the phantom at two spacings: a geometry test, over 4 minutes under ASan.
   (cd "$san" && LSAN_OPTIONS="suppressions=$here/tests/acquire/volume/fuzz/lsan.supp:print_suppressions=0" \
@@ -85,8 +120,14 @@ if [ "$ci" = 1 ]; then
   tsan_targets=(test_core)
   tsan_tests='^core\.parallel_for$'
   if [ "$long" = 1 ]; then
-    tsan_targets+=(test_acquire_phantom_scan test_acquire_scan_synthetic)
-    tsan_tests='^(core\.parallel_for|acquire\.(phantom_scan|scan_synthetic))$'
+    # The stages that run parallel_for, on small inputs first: the coarse
+    # phantom made and scanned with 1-3 threads, the phantom's head mask, an
+    # exception inside scan_volume's workers, the back of the head's halves;
+    # then the full phantom and the synthetic CTs (these link mimik_preview:
+    # the whole baker). Not yet timed under TSan.
+    tsan_targets+=(test_acquire_scan_threads test_acquire_orient_volume test_acquire_volume_hostile test_surface
+                   test_acquire_phantom_scan test_acquire_scan_synthetic)
+    tsan_tests='^(core\.parallel_for|acquire\.(scan_threads|orient_volume|volume_hostile|phantom_scan|scan_synthetic)|surface\.back_of_head)$'
   fi
   cmake --build "$tsan" --target "${tsan_targets[@]}" -j 2
   step "threads: ctest"

@@ -107,11 +107,15 @@ std::vector<float> parse_weights(const mimik_avatar* avatar, const std::string& 
 
 void parse_size(const std::string& spec, const std::string& flag, int& width, int& height) {
     const size_t x = spec.find_first_of("xX");
+    // The two halves outlive strtol's end pointers (they point into them).
+    const std::string ws = x == std::string::npos ? std::string() : spec.substr(0, x);
+    const std::string hs = x == std::string::npos ? std::string() : spec.substr(x + 1);
     char* e1 = nullptr;
     char* e2 = nullptr;
-    const long w = x == std::string::npos ? 0 : std::strtol(spec.substr(0, x).c_str(), &e1, 10);
-    const long h = x == std::string::npos ? 0 : std::strtol(spec.substr(x + 1).c_str(), &e2, 10);
-    if (x == std::string::npos || *e1 || *e2 || w < 16 || h < 16 || w > 8192 || h > 8192)
+    const long w = x == std::string::npos ? 0 : std::strtol(ws.c_str(), &e1, 10);
+    const long h = x == std::string::npos ? 0 : std::strtol(hs.c_str(), &e2, 10);
+    if (x == std::string::npos || ws.empty() || hs.empty() || *e1 || *e2 || w < 16 || h < 16 || w > 8192 ||
+        h > 8192)
         throw Error(ErrorKind::Usage,
                     describe("", flag, "expected WIDTHxHEIGHT, each 16..8192 pixels", spec));
     width = int(w);
