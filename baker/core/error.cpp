@@ -1,5 +1,8 @@
 #include "core/error.hpp"
 
+#include <charconv>
+#include <cmath>
+
 namespace mimik {
 
 std::string describe(const std::string& file, const std::string& field,
@@ -15,6 +18,14 @@ std::string describe(const std::string& file, const std::string& field,
 void fail_input(const std::string& file, const std::string& field, const std::string& message,
                 const std::string& value) {
     throw Error(ErrorKind::Input, describe(file, field, message, value));
+}
+
+std::string number_text(double value) {
+    if (std::isnan(value)) return "nan";
+    if (std::isinf(value)) return value < 0 ? "-inf" : "inf";
+    char text[32];
+    const auto result = std::to_chars(text, text + sizeof text, value);
+    return std::string(text, result.ptr);
 }
 
 }  // namespace mimik

@@ -31,6 +31,11 @@ private:
 std::string describe(const std::string& file, const std::string& field,
                      const std::string& message, const std::string& value = {});
 
+// A value read from a file, for an error message: the shortest text that reads
+// back as the same double ("3", "2.5", "3e+44", "nan", "-inf"). Any double is
+// safe here, however far outside the range of an integer type.
+std::string number_text(double value);
+
 [[noreturn]] void fail_input(const std::string& file, const std::string& field,
                              const std::string& message, const std::string& value = {});
 

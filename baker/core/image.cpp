@@ -19,8 +19,45 @@ Image read_image(const std::string& path, int channels) {
     return decode_image(bytes.data(), bytes.size(), channels, path);
 }
 
+namespace {
+
+// A PNG's empty IDAT chunks, dropped. They carry no image data (the zlib stream
+// is the concatenation of every IDAT's bytes), but stb_image copies an empty
+// chunk into its not yet allocated buffer (memcpy from a null pointer, which
+// UBSan reports). The chunks are walked as far as they parse; what follows
+// (a truncated chunk, trailing bytes) is kept as is for stb_image to judge.
+// Returns false, leaving `out` alone, when the bytes are not a PNG or hold no
+// empty IDAT: stb_image reads them unchanged.
+bool without_empty_idat(const uint8_t* bytes, size_t size, std::vector<uint8_t>& out) {
+    static const uint8_t signature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+    if (size < 8 || !std::equal(signature, signature + 8, bytes)) return false;
+    bool found = false;
+    size_t at = 8;
+    while (at + 12 <= size) {
+        const size_t length = size_t(bytes[at]) << 24 | size_t(bytes[at + 1]) << 16 | size_t(bytes[at + 2]) << 8 | bytes[at + 3];
+        if (length > size - at - 12) break;
+        const bool empty_idat = length == 0 && std::equal(bytes + at + 4, bytes + at + 8, "IDAT");
+        if (empty_idat && !found) {
+            out.assign(bytes, bytes + at);
+            found = true;
+        } else if (found && !empty_idat) {
+            out.insert(out.end(), bytes + at, bytes + at + 12 + length);
+        }
+        at += 12 + length;
+    }
+    if (found) out.insert(out.end(), bytes + at, bytes + size);
+    return found;
+}
+
+}  // namespace
+
 Image decode_image(const uint8_t* bytes, size_t size, int channels, const std::string& name) {
     if (size > size_t(INT32_MAX)) fail_input(name, "", "image file larger than 2 GiB", std::to_string(size));
+    std::vector<uint8_t> cleaned;
+    if (without_empty_idat(bytes, size, cleaned)) {
+        bytes = cleaned.data();
+        size = cleaned.size();
+    }
     int w = 0, h = 0, c = 0;
     if (!stbi_info_from_memory(bytes, int(size), &w, &h, &c))
         fail_input(name, "", std::string("cannot read image: ") + stbi_failure_reason());

@@ -1,11 +1,13 @@
 # Tests of baker/core: parallel_for (exceptions across threads, every index
-# once), JSON data files (errors naming file, field and value), atomic files.
-add_executable(test_core test_core_main.cpp test_parallel_for.cpp test_json_file.cpp)
+# once), JSON data files (errors naming file, field and value), atomic files,
+# image decoding (PNG chunks stb_image mishandles) and number_text.
+add_executable(test_core test_core_main.cpp test_parallel_for.cpp test_json_file.cpp test_image.cpp)
 target_link_libraries(test_core PRIVATE mimik_core doctest::doctest)
 target_compile_options(test_core PRIVATE ${MIMIK_CXX_WARNINGS})
 target_compile_definitions(test_core PRIVATE MIMIK_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}/tmp")
 add_test(NAME core.parallel_for COMMAND test_core --test-suite=parallel_for)
 add_test(NAME core.json_file COMMAND test_core --test-suite=json_file)
+add_test(NAME core.image COMMAND test_core --test-suite=image)
 
 # The libFuzzer harness of every JSON loader: scripts/fuzz.sh builds it with clang
 # (MIMIK_FUZZ); every build links it with a replay main too, and ctest

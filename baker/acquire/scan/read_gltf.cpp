@@ -196,7 +196,7 @@ struct Collector {
             AccessorView ind(model, prim.indices, path, what + ".indices");
             for (size_t i = 0; i < ind.count(); ++i) {
                 const double k = ind.get(i, 0);
-                if (!(k >= 0 && k < double(pos.count()))) fail_input(path, what + ".indices", "index out of range at element " + std::to_string(i), std::to_string(long(k)));
+                if (!(k >= 0 && k < double(pos.count()))) fail_input(path, what + ".indices", "index out of range at element " + std::to_string(i), number_text(k));
                 idx.push_back(int(k));
             }
         } else {

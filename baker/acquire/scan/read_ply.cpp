@@ -238,7 +238,7 @@ ScanMesh parse_ply(const std::vector<uint8_t>& bytes, const std::string& path, s
                     for (long j = 0; j < n; ++j) {
                         const double idx = body.read(p.type, what);
                         if (!(idx >= 0 && idx < double(n_vertices)))
-                            fail_input(path, what + "." + p.name, "vertex index out of range (" + std::to_string(n_vertices) + " vertices)", std::to_string(long(idx)));
+                            fail_input(path, what + "." + p.name, "vertex index out of range (" + std::to_string(n_vertices) + " vertices)", number_text(idx));
                         poly[size_t(j)] = long(idx);
                     }
                 } else if (is_face && int(k) == iftc) {

@@ -88,6 +88,46 @@ struct IoStateDeleter {
     }
 };
 
+// teem's error messages quote the header line they could not parse into a
+// fixed buffer on the stack (biff: about 1 kB); a longer line overflows it (a
+// fuzzing finding: "stack smashing detected" in _biffMsgAddVL). Every header
+// line but a comment is therefore held to kMaxHeaderLine bytes before teem
+// sees the file; real headers' longest lines (space directions, key/value
+// pairs) are a few hundred.
+constexpr size_t kMaxHeaderLine = 512;
+
+void check_header_lines(const std::string& path) {
+    FILE* f = std::fopen(path.c_str(), "rb");
+    if (!f) return;  // teem names the problem
+    char magic[4] = {};
+    if (std::fread(magic, 1, 4, f) != 4 || std::string(magic, 4) != "NRRD") {
+        std::fclose(f);
+        return;  // not a NRRD header: teem says so
+    }
+    std::rewind(f);
+    std::string line;
+    int number = 1;
+    bool done = false;
+    for (int c; !done && (c = std::fgetc(f)) != EOF;) {
+        if (c != '\n') {
+            line.push_back(char(c));
+            if (line.size() <= kMaxHeaderLine) continue;
+            if (line[0] == '#') {
+                line.resize(1);  // a comment's length does not matter
+                continue;
+            }
+            std::fclose(f);
+            fail_input(path, "header line " + std::to_string(number),
+                       "longer than " + std::to_string(kMaxHeaderLine) + " bytes", line.substr(0, 40) + "...");
+        }
+        // An empty line ends an attached header; the data follows.
+        done = line.empty() || (line.size() == 1 && line[0] == '\r');
+        line.clear();
+        ++number;
+    }
+    std::fclose(f);
+}
+
 // Reads the header alone and checks what the data would take before teem
 // allocates or reads it: a 3D volume of a known scalar type, at most
 // kMaxVolumeVoxels voxels, one data file that is a regular file and holds
@@ -99,6 +139,7 @@ void check_nrrd_header(const std::string& path) {
     std::unique_ptr<NrrdIoState, IoStateDeleter> nio(nrrdIoStateNew());
     nio->skipData = AIR_TRUE;
     nio->keepNrrdDataFileOpen = AIR_TRUE;
+    check_header_lines(path);
     if (nrrdLoad(n.get(), path.c_str(), nio.get())) throw Error(ErrorKind::Input, header_error(path));
     if (n->dim != 3) fail_input(path, "dimension", "expected a 3D scalar volume", std::to_string(n->dim));
     if (n->type == nrrdTypeBlock || n->type <= nrrdTypeUnknown || n->type >= nrrdTypeLast)

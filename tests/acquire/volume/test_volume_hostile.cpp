@@ -160,6 +160,23 @@ TEST_CASE("NRRD: sizes the file cannot hold, or that overflow, are rejected from
     CHECK(contains(input_error([&] { read_volume(g); }), "gzip"));
 }
 
+TEST_CASE("NRRD: a header line longer than 512 bytes is refused before teem quotes it (stack overflow in biff)") {
+    const std::string p = tmp("long_line.nrrd");
+    std::string directions = "space directions:";
+    for (int i = 0; i < 60; ++i) directions += " (1000,1000,1000)";
+    write_file_atomic(p, "NRRD0004\ntype: float\ndimension: 3\nsizes: 4 4 4\n" + directions +
+                             "\nencoding: raw\n\n" + std::string(256, '\0'));
+    const std::string e = input_error([&] { read_volume(p); });
+    CHECK(contains(e, p));
+    CHECK(contains(e, "header line 5"));
+    CHECK(contains(e, "longer than 512 bytes"));
+    // A long comment is fine: teem skips comments; the volume reads.
+    const std::string q = tmp("long_comment.nrrd");
+    write_file_atomic(q, "NRRD0004\n# " + std::string(2000, 'x') +
+                             "\ntype: float\ndimension: 3\nsizes: 4 4 4\nencoding: raw\nendian: little\n\n" + std::string(256, '\0'));
+    CHECK(read_nrrd(q).size() > 0);
+}
+
 TEST_CASE("NIfTI: dimensions beyond the file's bytes are rejected before loading") {
     const std::string p = tmp("small.nii");
     write_nifti(small_volume(4), p);
