@@ -179,8 +179,13 @@ ScanMesh parse_ply(const std::vector<uint8_t>& bytes, const std::string& path, s
     std::vector<double> tc_face;
     bool vertex_uv = false, face_uv = false;
     long n_vertices = -1;
+    int vertex_elements = 0, face_elements = 0;
     for (const Element& e : elements) {
         const bool is_vertex = e.name == "vertex", is_face = e.name == "face";
+        // One of each: a second would index the first's vertices and could
+        // differ in its texture coordinates (some faces with, some without).
+        if ((is_vertex && ++vertex_elements > 1) || (is_face && ++face_elements > 1))
+            fail_input(path, "element " + e.name, "declared twice in the header");
         int ix = -1, iy = -1, iz = -1, iu = -1, iv = -1, iface = -1, iftc = -1;
         for (size_t k = 0; k < e.properties.size(); ++k) {
             const std::string& n = e.properties[k].name;
