@@ -143,7 +143,7 @@ bool screen_dicom(const std::vector<uint8_t>& b, const std::string& file, std::s
     std::string syntax;
     std::pair<size_t, uint64_t> meta_length{0, 0};  // where the meta group's elements start, their declared length
     size_t at = 132;
-    bool meta = true, explicit_vr = true, big = false;
+    bool meta = true, explicit_vr = true, big = false, native = false;
     while (at < b.size()) {
         while (!ends.empty() && at >= ends.back()) ends.pop_back();
         if (at + 8 > b.size()) truncated(at);
@@ -157,6 +157,7 @@ bool screen_dicom(const std::vector<uint8_t>& b, const std::string& file, std::s
                 fail_input(file, "TransferSyntaxUID", "the deflated transfer syntax is not supported", syntax);
             explicit_vr = syntax != "1.2.840.10008.1.2";
             big = syntax == "1.2.840.10008.1.2.2";
+            native = !explicit_vr || syntax == "1.2.840.10008.1.2.1" || big;
             continue;
         }
         TopElement* t = nullptr;
@@ -220,6 +221,11 @@ bool screen_dicom(const std::vector<uint8_t>& b, const std::string& file, std::s
                 at += 8;
                 inner = ctx == Ctx::ImplicitElements ? Ctx::ImplicitElements : Ctx::Elements;
             }
+            // Fragments (an undefined length) belong to the encapsulated
+            // (compressed) transfer syntaxes; in a native one GDCM asserts on them.
+            if (!meta && native && group == 0x7fe0 && element == 0x0010 && length == 0xffffffffu)
+                fail_input(file, "PixelData " + where(group, element),
+                           "pixel data of undefined length in a native (uncompressed) transfer syntax", syntax);
             if (t) {
                 t->vr = vr;
                 t->value = at;

@@ -12,6 +12,7 @@
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -307,6 +308,15 @@ TEST_CASE("DICOM: the length walk's rules one by one, on a valid slice") {
     CHECK(contains(with([](std::vector<uint8_t>& b) { b.resize(150); }), "slice_0000.dcm"));
     // No "DICM": not DICOM, skipped, so the folder has no image.
     CHECK(contains(with([](std::vector<uint8_t>& b) { b[128] = 'X'; }), "no readable DICOM image"));
+    // The pixel data (implicit VR: a native transfer syntax) given an undefined
+    // length, as if it held fragments (the volume fuzzer's finding: GDCM asserts).
+    CHECK(contains(with([](std::vector<uint8_t>& b) {
+                       const uint8_t tag[4] = {0xe0, 0x7f, 0x10, 0x00};
+                       const auto it = std::find_end(b.begin(), b.end(), tag, tag + 4);
+                       REQUIRE(it != b.end());
+                       std::fill(it + 4, it + 8, uint8_t(0xff));
+                   }),
+                   "pixel data of undefined length in a native"));
 }
 
 TEST_CASE("DICOM: an explicit VR little endian series reads, elements a CT does not need never reach GDCM") {
