@@ -30,6 +30,11 @@ TemplatePoint read_point(const JsonFile::Node& n) {
         p.between_a = b[0].string();
         p.between_b = b[1].string();
         if (n.has("fraction")) p.fraction = n["fraction"].number(0.0, 1.0);
+        if (n.has("through")) {
+            const JsonFile::Node t = n["through"];
+            if (!t.is_array() || t.size() < 1 || t.size() > 16) t.fail("must be an array of 1 to 16 landmark names");
+            for (size_t i = 0; i < t.size(); ++i) p.through.push_back(t[i].string());
+        }
     } else {
         n.fail("needs landmark or between");
     }
@@ -43,6 +48,7 @@ TemplatePoint mirrored(const TemplatePoint& p) {
     m.landmark = mirror_side_name(p.landmark);
     m.between_a = mirror_side_name(p.between_a);
     m.between_b = mirror_side_name(p.between_b);
+    for (std::string& name : m.through) name = mirror_side_name(name);
     m.offset.x() = -p.offset.x();
     return m;
 }
@@ -57,7 +63,7 @@ MuscleBone read_bone(const JsonFile::Node& n) {
 
 bool same_point(const TemplatePoint& a, const TemplatePoint& b) {
     return a.offset == b.offset && a.landmark == b.landmark && a.between_a == b.between_a &&
-           a.between_b == b.between_b && a.fraction == b.fraction;
+           a.between_b == b.between_b && a.fraction == b.fraction && a.through == b.through;
 }
 
 void read_linear(const JsonFile::Node& m, MuscleSpec& s) {

@@ -24,6 +24,10 @@ struct TemplatePoint {
     std::string landmark;   // or empty when between is used
     std::string between_a, between_b;
     double fraction = 0.5;  // along between_a -> between_b
+    // Landmarks of a curve from between_a to between_b (e.g. the brow's contour,
+    // iBUG 23-25): where the head has every one of them, fraction is taken by arc
+    // length along the polyline a, through..., b, else along the chord a -> b.
+    std::vector<std::string> through;
     Eigen::Vector3d offset = Eigen::Vector3d::Zero();
 };
 

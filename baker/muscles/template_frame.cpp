@@ -4,6 +4,9 @@
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
+#include <vector>
+
 namespace mimik {
 
 namespace {
@@ -26,6 +29,21 @@ bool find_landmark(const Landmarks& lm, const std::string& name, Eigen::Vector3d
         }
     }
     return false;
+}
+
+// The point at `fraction` of the polyline's length (its first point when the
+// polyline has no length).
+Eigen::Vector3d point_along(const std::vector<Eigen::Vector3d>& curve, double fraction) {
+    double total = 0;
+    for (size_t i = 1; i < curve.size(); ++i) total += (curve[i] - curve[i - 1]).norm();
+    double left = fraction * total;
+    for (size_t i = 1; i < curve.size(); ++i) {
+        const double length = (curve[i] - curve[i - 1]).norm();
+        if (left <= length || i + 1 == curve.size())
+            return length > 0 ? curve[i - 1] + std::min(1.0, left / length) * (curve[i] - curve[i - 1]) : curve[i - 1];
+        left -= length;
+    }
+    return curve.front();
 }
 
 }  // namespace
@@ -68,9 +86,17 @@ Eigen::Vector3d resolve_template_point(const TemplatePoint& point, const Landmar
     } else if (!point.landmark.empty()) {
         base = landmark_or_fail(landmarks, point.landmark, source, field);
     } else {
-        const Eigen::Vector3d a = landmark_or_fail(landmarks, point.between_a, source, field);
-        const Eigen::Vector3d b = landmark_or_fail(landmarks, point.between_b, source, field);
-        base = a + point.fraction * (b - a);
+        std::vector<Eigen::Vector3d> curve = {landmark_or_fail(landmarks, point.between_a, source, field)};
+        for (const std::string& name : point.through) {
+            Eigen::Vector3d p;
+            if (!find_landmark(landmarks, name, p)) {
+                curve.resize(1);  // a curve point missing: the chord
+                break;
+            }
+            curve.push_back(p);
+        }
+        curve.push_back(landmark_or_fail(landmarks, point.between_b, source, field));
+        base = point_along(curve, point.fraction);
     }
     return base + frame.scale_mm * (frame.axes * point.offset);
 }

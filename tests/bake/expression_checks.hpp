@@ -61,11 +61,11 @@ inline void check_emotion_directions(const HeadModel& head, const ExpressionBake
     // Sadness: corners down, inner brows up.
     CHECK(at("sadness", "mouth_corner_l").y() < -0.5);
     CHECK(at("sadness", "mouth_corner_r").y() < -0.5);
-    at("sadness", "brow_inner_l");
-    at("sadness", "brow_inner_r");
-    // The inner brows in sadness (AU 1 against AU 4 at C) are printed, not
-    // checked: with AU 4's three muscles at full share the inner brow stays level
-    // or sinks on these heads (docs/muscles.md, "What is not right yet").
+    // The inner brows rise in sadness (AU 1 against AU 4 at C): the corrugator
+    // inserts at the brow's middle (on its contour), so AU 4 draws the middle
+    // down and in and leaves the inner end to AU 1.
+    CHECK(at("sadness", "brow_inner_l").y() > 0.5);
+    CHECK(at("sadness", "brow_inner_r").y() > 0.5);
     // Surprise: brows up.
     CHECK(at("surprise", "brow_inner_l").y() > 1.0);
     CHECK(at("surprise", "brow_outer_l").y() > 1.0);
@@ -75,9 +75,14 @@ inline void check_emotion_directions(const HeadModel& head, const ExpressionBake
     CHECK(al.y() < -0.3);
     CHECK(ar.y() < -0.3);
     // Together: the corrugator draws the middle of each brow toward the mid-line.
+    // The brow's middle as the motion report takes it: the middle of the brow's
+    // contour where the head has it (iBUG 24 / 19), else midway between its ends.
     auto brow_middle = [&](const char* side) {
         const std::string s = side;
-        const Eigen::Vector3d p = 0.5 * (head.landmarks.at("brow_inner_" + s) + head.landmarks.at("brow_outer_" + s));
+        const auto arc = head.landmarks.find("brow_arc_2_" + s);
+        const Eigen::Vector3d p = arc != head.landmarks.end()
+                                      ? arc->second
+                                      : 0.5 * (head.landmarks.at("brow_inner_" + s) + head.landmarks.at("brow_outer_" + s));
         const Eigen::Vector3d d = in_frame(axes, motion_at_point(head, emotion(b, "anger"), p));
         std::printf("  %-10s %-16s  x %+7.2f  y %+7.2f  z %+7.2f  |d| %6.2f mm\n", "anger",
                     ("brow middle " + s).c_str(), d.x(), d.y(), d.z(), d.norm());

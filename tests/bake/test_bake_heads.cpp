@@ -46,6 +46,14 @@ void check_measured_motion(const HeadModel& head, const ExpressionBake& b, doubl
     const MeasuredCheck* canthus = row(r, "smile (associated motion)");
     REQUIRE(canthus);
     CHECK(canthus->within);
+    // The brow's middle in a maximal brow raise and a frown (Jorge 2012), on
+    // both sides, the calibration heads and the ICT head alike.
+    for (const char* movement : {"maximal brow raise", "frown"}) {
+        const MeasuredCheck* brow = row(r, movement);
+        REQUIRE(brow);
+        CAPTURE(movement);
+        CHECK(brow->within);
+    }
     // A blink closes every open eye (gap < 1 mm) and the lid travels the
     // measured eye-closure distance.
     for (size_t i = 0; i < b.au_names.size(); ++i) {
@@ -123,10 +131,10 @@ TEST_CASE("heads: the real scan james") {
     bake_and_check(head, 3.0, 15.0);
 }
 
-// A head the force table was never fitted on: besides the checks every head
-// passes (the smile inside the spontaneous range, the blink, the opening), the
-// frown (Jorge 2012) holds on it too; the brow raise and the lid's travel are
-// regression bounds (below).
+// A head the force table was never fitted on: it passes the checks every head
+// passes (the smile inside the spontaneous range, the brow raise and the frown
+// inside Jorge's, the blink, the opening); the lid's travel and the chin's
+// follow are regression bounds (below).
 TEST_CASE("heads: the ICT-FaceKit head, not calibrated on") {
     HeadModel head;
     std::string why;
@@ -142,10 +150,6 @@ TEST_CASE("heads: the ICT-FaceKit head, not calibrated on") {
     // 1.5 mm ray grid (its detected landmarks' contours: 10.0 mm; both
     // printed), and closing spans it.
     const ExpressionBake b = bake_and_check(head, 3.0, 15.0, 0.75, 13.5);
-    const MotionReport r = motion_report(head, b, default_facial_motion());
-    const MeasuredCheck* frown = row(r, "frown");
-    REQUIRE(frown);
-    CHECK(frown->within);
     // The fissure between the landmarks' contours (iBUG 37/38 over 41/40 and
     // 43/44 over 47/46), for the lid gap at rest printed above.
     for (const auto& [a, b2, c, d] : {std::array<const char*, 4>{"ibug_37", "ibug_38", "ibug_41", "ibug_40"},
@@ -153,10 +157,6 @@ TEST_CASE("heads: the ICT-FaceKit head, not calibrated on") {
         if (head.landmarks.count(a) && head.landmarks.count(b2) && head.landmarks.count(c) && head.landmarks.count(d))
             std::printf("  landmark fissure %s-%s over %s-%s: %.1f mm\n", a, b2, c, d,
                         (0.5 * (head.landmarks.at(a) + head.landmarks.at(b2)) - 0.5 * (head.landmarks.at(c) + head.landmarks.at(d))).norm());
-    // The brow raise, 7.7 mm against Jorge's 8.1 .. 13.1: a regression bound.
-    const MeasuredCheck* raise = row(r, "maximal brow raise");
-    REQUIRE(raise);
-    for (const auto& [point, mm] : raise->values) CHECK(mm >= 7.0);
 }
 
 // formats/muscles.json's forces per width are the calibration's fit (run

@@ -46,6 +46,29 @@ TEST_CASE("placement: template frame of the synthetic head") {
     CHECK(f.to_template(f.to_head(p)).isApprox(p, 1e-12));
 }
 
+TEST_CASE("placement: a point between two landmarks follows the curve through others where the head has them") {
+    Landmarks lm = head().landmarks;
+    const TemplateFrame f = make_template_frame(lm, "synthetic");
+    TemplatePoint p;
+    p.between_a = "a";
+    p.between_b = "b";
+    p.through = {"m"};
+    p.fraction = 0.25;
+    lm["a"] = Eigen::Vector3d(0, 0, 0);
+    lm["b"] = Eigen::Vector3d(20, 0, 0);
+    lm["m"] = Eigen::Vector3d(10, 10, 0);  // an arch: two legs of sqrt(200) mm
+    // A quarter of the arch's length is half way up its first leg.
+    CHECK(resolve_template_point(p, lm, f, "t", "f").isApprox(Eigen::Vector3d(5, 5, 0), 1e-12));
+    p.fraction = 0.75;
+    CHECK(resolve_template_point(p, lm, f, "t", "f").isApprox(Eigen::Vector3d(15, 5, 0), 1e-12));
+    p.fraction = 1;
+    CHECK(resolve_template_point(p, lm, f, "t", "f").isApprox(Eigen::Vector3d(20, 0, 0), 1e-12));
+    // Without the curve's point: the chord.
+    lm.erase("m");
+    p.fraction = 0.25;
+    CHECK(resolve_template_point(p, lm, f, "t", "f").isApprox(Eigen::Vector3d(5, 0, 0), 1e-12));
+}
+
 TEST_CASE("placement: origins on the skull, insertions in the skin, left mirrors right") {
     const MuscleTemplate t = default_muscle_template();
     const std::vector<PlacedMuscle> ms = place_muscles(head(), t);

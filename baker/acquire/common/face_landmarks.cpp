@@ -45,6 +45,14 @@ void add_canonical_landmarks(Landmarks& lm) {
     set("brow_inner_r", 21);
     set("brow_inner_l", 22);
     set("brow_outer_l", 26);
+    // The brows' contour between their ends, inner to outer (muscle insertions
+    // on the brow follow it: formats/muscles.json "through").
+    set("brow_arc_1_r", 20);
+    set("brow_arc_2_r", 19);
+    set("brow_arc_3_r", 18);
+    set("brow_arc_1_l", 23);
+    set("brow_arc_2_l", 24);
+    set("brow_arc_3_l", 25);
     set("mouth_corner_r", 48);
     set("mouth_corner_l", 54);
     set("lip_upper", 51);

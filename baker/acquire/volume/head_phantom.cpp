@@ -157,6 +157,15 @@ double PhantomAnatomy::bone(const V3& p) const {
     skull = std::min(skull, cone_capsule(m, V3(54, -14, 34), 3.5, V3(61, -14, 2), 3.5));  // zygomatic arch
     skull = smax(skull, -ellipsoid(m, V3(33, 1, 66), V3(17, 15, 24)), 2);               // orbit
     skull = smax(skull, -ellipsoid(p, V3(0, -30, 80), V3(11, 17, 24)), 2);              // nasal aperture
+    // Supraorbital margins and glabella: the frontal bone's ridge under the brows,
+    // 6.5 mm under the skin (soft-tissue depth at the brow: supraorbital 7 mm,
+    // glabella 5.5 mm; Stephan & Simpson 2008, formats/stiffness_database.json
+    // region "brow"), within the skin's brow ridge and above the eyeballs (the
+    // orbits' roofs). Without it the orbits' cut left 11 mm of soft tissue at
+    // the brow's middle (23 mm along its ray) and 10 mm at the glabella.
+    const double supraorbital = std::max({skin_base(p) + 6.5, ellipsoid(p, V3(0, 16, 66), V3(54, 11, 22)),
+                                          kEyeL.y() + kEyeRadius + 1 - p.y()});
+    skull = std::min(skull, supraorbital);
     skull = std::min(skull, std::max({arch(p, 30, 26, 40, 4), -67 - p.y(), p.y() + 57, 4 - p.z()}));  // upper teeth
     // Cervical vertebrae: 13 mm bodies with 4 mm discs.
     const double seg = std::abs(std::fmod(p.y() + 400, 17.0) - 6.5) - 6.5;

@@ -212,6 +212,9 @@ TEST_CASE("every seed of the fuzz corpus is a valid scan for its reader") {
     int n = 0;
     for (const auto& e : std::filesystem::directory_iterator(MIMIK_SCAN_FUZZ_CORPUS)) {
         const std::string p = e.path().string(), ext = e.path().extension().string();
+        // Past findings (finding_*) are hostile inputs, not seeds: scan.fuzz_corpus
+        // replays them through the harness's contract check.
+        if (e.path().filename().string().rfind("finding_", 0) == 0) continue;
         CAPTURE(p);
         const std::vector<uint8_t> b = read_file(p);
         ScanMesh m;
