@@ -198,7 +198,10 @@ HeadModel build_head_model(const RangeImage& range, const HeadModelOptions& opti
 
     // 3-4. Skull anchors and springs.
     progress.begin("tissue", 0);
-    const SkullAnchors anchors = skull_anchors(mesh, range);
+    const GridCut* lips = nullptr;
+    for (const GridCut& cut : ro.cuts)
+        if (cut.name == "mouth") lips = &cut;
+    const SkullAnchors anchors = skull_anchors(mesh, range, lips);
     m.skull = anchors.skull;
     m.bone = anchors.bone;
     // The back of the head lies on the cranium (and the neck on the spine): never on

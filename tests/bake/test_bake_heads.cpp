@@ -73,10 +73,9 @@ void check_measured_motion(const HeadModel& head, const ExpressionBake& b, doubl
         else
             CHECK(closure->within);
     }
-    // The mouth opens: AU 26 parts the lips, AU 27 by at least three quarters of
-    // the mean maximal opening (a regression bound: james reaches 42 mm against
-    // the measured 47.5 .. 58.7, docs/muscles.md), and the chin follows the
-    // mandible (a regression bound below the 90 % aimed for).
+    // The mouth opens: AU 26 parts the lips, AU 27 as far as the measured
+    // maximal openings (47.5 .. 58.7 mm), and the chin follows the mandible (a
+    // regression bound below the 90 % aimed for, docs/muscles.md).
     double gap26 = -1, gap27 = -1;
     for (const MotionReport::FieldMotion& f : r.fields) {
         if (f.name == "AU26") gap26 = f.lip_gap_mm;
@@ -84,7 +83,10 @@ void check_measured_motion(const HeadModel& head, const ExpressionBake& b, doubl
     }
     std::printf("  lip gap AU26 %.1f mm, AU27 %.1f mm; chin follows %.0f %%\n", gap26, gap27, 100 * r.chin_follow);
     CHECK(gap26 >= 8.0);
-    CHECK(gap27 >= 0.75 * 53.11);
+    const MeasuredCheck* opening = row(r, "maximal mouth opening");
+    REQUIRE(opening);
+    CHECK(opening->within);
+    CHECK(gap27 > 0);
     CHECK(r.chin_follow >= min_chin_follow);
 }
 

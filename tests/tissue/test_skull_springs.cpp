@@ -13,6 +13,7 @@
 #include <Eigen/Geometry>
 
 #include <algorithm>
+#include <cmath>
 
 using namespace mimik;
 
@@ -59,6 +60,51 @@ TEST_SUITE("springs") {
         const ColumnModulus g = series_modulus({{Tissue::Fat, 6}, {Tissue::Air, 3}, {Tissue::Skin, 2}}, t);
         CHECK(g.modulus_kpa == doctest::Approx(8 / 1.52));
         CHECK(g.air_mm == doctest::Approx(3));
+    }
+
+    TEST_CASE("the lips' cut decides between the jaws where the labels come from a region map") {
+        // The region map's jaws meet level at y = -30 (row 15, the mouth corners'
+        // height); the contact line bows down to y = -36 (row 12) between
+        // columns 50 and 60, a row per column at most.
+        RangeImage r = test::sphere_in_sphere();
+        const auto row_of = [&](double y) { return int(std::lround((y - r.y0) / r.dy)); };
+        for (int i = 0; i < r.rows; ++i)
+            if (r.y0 + i * r.dy < -30) r.bone_label.row(i).setConstant(2);
+        r.landmarks["subnasale"] = Eigen::Vector3d(0, -16, 80);
+        r.landmarks["lip_lower"] = Eigen::Vector3d(0, -44, 80);
+        GridCut cut;
+        cut.name = "mouth";
+        cut.first_col = 50;
+        cut.rows = {15, 14, 13, 12, 12, 12, 12, 12, 13, 14, 15};
+        REQUIRE(row_of(-30) == 15);
+        RegularMeshOptions ro;
+        ro.cuts = {cut};
+        const SurfaceMesh mesh = regular_mesh(r, ro);
+        REQUIRE(mesh.cuts.size() == 1);
+        // A CT's labels (no region map) are kept: the upper lip's edge stays on the mandible.
+        const SkullAnchors ct = skull_anchors(mesh, r, &cut);
+        r.region = Eigen::MatrixXi::Zero(r.rows, r.cols);
+        const SkullAnchors scan = skull_anchors(mesh, r, &cut);
+        int moved_up = 0, kept_ct = 0;
+        for (int i = 0; i < int(mesh.V.rows()); ++i) {
+            const int row = mesh.ray(i, 0), col = mesh.ray(i, 1);
+            const bool in_cut = col >= 50 && col <= 60;
+            const int cut_row = in_cut ? cut.rows[size_t(col - 50)] : -1;
+            if (in_cut && row > cut_row && row < 15) {
+                CHECK(scan.bone(i) == 1);  // above the cut: the maxilla's
+                moved_up += ct.bone(i) == 2;
+            } else if (!(in_cut && row == cut_row)) {
+                CHECK(scan.bone(i) == ct.bone(i));  // elsewhere nothing changes
+                ++kept_ct;
+            }
+        }
+        CHECK(moved_up > 0);
+        CHECK(kept_ct > 0);
+        for (const auto& [upper, lower] : mesh.cuts[0].pairs) {
+            CHECK(scan.bone(upper) == 1);
+            CHECK(scan.bone(lower) == 2);
+            CHECK(ct.bone(upper) == ct.bone(lower));
+        }
     }
 
     TEST_CASE("sphere in sphere: anchors on the bone sphere, springs by the series formula") {
