@@ -33,17 +33,20 @@ bool without_empty_idat(const uint8_t* bytes, size_t size, std::vector<uint8_t>&
     if (size < 8 || !std::equal(signature, signature + 8, bytes)) return false;
     bool found = false;
     size_t at = 8;
-    while (at + 12 <= size) {
+    // stb_image acts on a chunk once its 8-byte header is read (an empty IDAT
+    // before its CRC, even at the very end of the bytes).
+    while (at + 8 <= size) {
         const size_t length = size_t(bytes[at]) << 24 | size_t(bytes[at + 1]) << 16 | size_t(bytes[at + 2]) << 8 | bytes[at + 3];
-        if (length > size - at - 12) break;
+        if (length > size - at - 8) break;  // data cut short: stb_image judges the rest
+        const size_t end = std::min(size, at + 12 + length);  // the CRC may be cut short
         const bool empty_idat = length == 0 && std::equal(bytes + at + 4, bytes + at + 8, "IDAT");
         if (empty_idat && !found) {
             out.assign(bytes, bytes + at);
             found = true;
         } else if (found && !empty_idat) {
-            out.insert(out.end(), bytes + at, bytes + at + 12 + length);
+            out.insert(out.end(), bytes + at, bytes + end);
         }
-        at += 12 + length;
+        at = end;
     }
     if (found) out.insert(out.end(), bytes + at, bytes + size);
     return found;

@@ -46,6 +46,14 @@ TEST_SUITE("image") {
         CHECK(b.pixels == image.pixels);
         // Cut inside the image data: still a clear error, not a crash.
         CHECK_THROWS_AS(mimik::decode_image(padded.data(), padded.size() - 20, 3, "cut.png"), mimik::Error);
+        // Cut right after an empty IDAT's header (no CRC, no data after it: the
+        // scan fuzzer's second finding): an error, the empty chunk never reaches
+        // stb_image.
+        std::vector<uint8_t> cut(png.begin(), png.begin() + 33);
+        const uint8_t header[8] = {0, 0, 0, 0, 'I', 'D', 'A', 'T'};
+        cut.insert(cut.end(), header, header + 8);
+        cut.push_back(0x78);
+        CHECK_THROWS_AS(mimik::decode_image(cut.data(), cut.size(), 3, "cut_idat.png"), mimik::Error);
     }
 
     TEST_CASE("number_text") {
