@@ -21,11 +21,12 @@ void register_render_command(CLI::App& app, CliContext& context) {
     };
     auto o = std::make_shared<Options>();
     CLI::App* cmd = app.add_subcommand(
-        "render", "Render a PNG of any mix of a .mimik file's emotions, e.g.\n"
+        "render", "Render a PNG of any mix of a .mimik file's fields (emotions, action units, blendshapes), e.g.\n"
                   "  mimik-bake render head.mimik --weights happiness=0.7,surprise=0.3 --out mix.png");
     cmd->add_option("file", o->file, "the .mimik file")->required();
     cmd->add_option("-w,--weights", o->weights,
-                    "NAME=WEIGHT,... per emotion; unnamed emotions are 0 [default: neutral]");
+                    "NAME=WEIGHT,... per field: an emotion, an action unit (AU27), a blendshape (jawOpen) "
+                    "or a stored muscle; unnamed fields are 0 [default: neutral]");
     cmd->add_option("-o,--out", o->out, "output PNG (the name must end in .png) [default: render.png]");
     cmd->add_option("--yaw", o->yaw, "turn the view toward the subject's left (degrees) [default: 0]");
     cmd->add_option("--size", o->size, "image size WIDTHxHEIGHT (pixels) [default: 512x512]");
@@ -44,7 +45,7 @@ void register_render_command(CLI::App& app, CliContext& context) {
             view.wireframe = o->wireframe;
             view.normals = o->normals == "blend" ? MIMIK_NORMALS_BLEND : MIMIK_NORMALS_RECOMPUTE;
             const LoadedAvatar avatar(o->file);
-            const std::vector<float> w = parse_weights(avatar.get(), o->weights);
+            const std::vector<mimik_term> w = parse_weights(avatar.get(), o->weights);
             // The folder once the weights are known to be valid: a usage error leaves none behind.
             prepare_output_file(o->out);
             MixRenderer renderer(avatar.get(), view);

@@ -37,9 +37,29 @@ Image MixRenderer::render(const std::vector<float>& weights, float yaw_degrees) 
     blend.normals_count = normals_.size();
     blend.normal_mode = view_.normals;
     blend.simd = MIMIK_SIMD_AUTO;
-    mimik_result r = mimik_blend(avatar_, &blend);
+    const mimik_result r = mimik_blend(avatar_, &blend);
     if (r != MIMIK_SUCCESS)
         throw Error(ErrorKind::Internal, std::string("mimik_blend failed: ") + mimik_result_string(r));
+    return draw(yaw_degrees);
+}
+
+Image MixRenderer::render(const std::vector<mimik_term>& terms, float yaw_degrees) {
+    mimik_blend_terms_desc blend{};
+    blend.terms = terms.data();
+    blend.term_count = uint32_t(terms.size());
+    blend.positions = positions_.data();
+    blend.positions_count = positions_.size();
+    blend.normals = normals_.data();
+    blend.normals_count = normals_.size();
+    blend.normal_mode = view_.normals;
+    blend.simd = MIMIK_SIMD_AUTO;
+    const mimik_result r = mimik_blend_terms(avatar_, &blend);
+    if (r != MIMIK_SUCCESS)
+        throw Error(ErrorKind::Internal, std::string("mimik_blend_terms failed: ") + mimik_result_string(r));
+    return draw(yaw_degrees);
+}
+
+Image MixRenderer::draw(float yaw_degrees) {
 
     mimik_mesh_view mesh{};
     mesh.positions = positions_.data();
@@ -61,7 +81,7 @@ Image MixRenderer::render(const std::vector<float>& weights, float yaw_degrees) 
     for (int i = 0; i < 3; ++i) draw.background[i] = view_.background[i];
     draw.background[3] = 1;
     draw.wireframe = view_.wireframe ? 1 : 0;
-    r = mimik_render(renderer_, &mesh, &draw, rgba_.data(), rgba_.size());
+    const mimik_result r = mimik_render(renderer_, &mesh, &draw, rgba_.data(), rgba_.size());
     if (r != MIMIK_SUCCESS)
         throw Error(ErrorKind::Internal, std::string("mimik_render failed: ") + mimik_result_string(r));
     Image out(view_.width, view_.height, 3);
@@ -70,17 +90,25 @@ Image MixRenderer::render(const std::vector<float>& weights, float yaw_degrees) 
     return out;
 }
 
-std::vector<float> parse_weights(const mimik_avatar* avatar, const std::string& spec) {
-    const uint32_t count = mimik_emotion_count(avatar);
-    std::vector<float> w(count, 0.0f);
+std::vector<mimik_term> parse_weights(const mimik_avatar* avatar, const std::string& spec) {
+    // Where a name is looked for, in this order (muscle forces are not shapes).
+    const std::pair<mimik_field_kind, const char*> kinds[] = {{MIMIK_FIELD_EMOTION, "emotions"},
+                                                              {MIMIK_FIELD_ACTION_UNIT, "action units"},
+                                                              {MIMIK_FIELD_BLENDSHAPE, "blendshapes"},
+                                                              {MIMIK_FIELD_MUSCLE, "muscles"}};
     auto available = [&] {
         std::string s;
-        for (uint32_t i = 0; i < count; ++i) s += (i ? ", " : "") + std::string(mimik_emotion_name(avatar, i));
-        return s;
+        const uint32_t emotions = mimik_field_count(avatar, MIMIK_FIELD_EMOTION);
+        for (uint32_t i = 0; i < emotions; ++i)
+            s += (i ? ", " : "") + std::string(mimik_field_name(avatar, MIMIK_FIELD_EMOTION, i));
+        for (const auto& [kind, what] : kinds)
+            if (kind != MIMIK_FIELD_EMOTION && mimik_field_count(avatar, kind) > 0)
+                s += "; " + std::to_string(mimik_field_count(avatar, kind)) + " " + what;
+        return s + ": mimik-bake inspect lists them";
     };
     std::stringstream ss(spec);
     std::string item;
-    std::vector<uint32_t> named;
+    std::vector<mimik_term> terms;
     while (std::getline(ss, item, ',')) {
         if (item.empty()) continue;
         const size_t eq = item.find('=');
@@ -92,17 +120,25 @@ std::vector<float> parse_weights(const mimik_avatar* avatar, const std::string& 
         if (value.empty() || *end || !std::isfinite(x))
             throw Error(ErrorKind::Usage,
                         describe("", "--weights", "weight of " + name + " is not a number", value));
-        uint32_t index = 0;
-        if (mimik_find_emotion(avatar, name.c_str(), &index) != MIMIK_SUCCESS)
+        mimik_term term{};
+        bool found = false;
+        for (const auto& [kind, what] : kinds) {
+            if (mimik_find_field(avatar, kind, name.c_str(), &term.index) == MIMIK_SUCCESS) {
+                term.kind = kind;
+                found = true;
+                break;
+            }
+        }
+        if (!found)
             throw Error(ErrorKind::Usage,
-                        describe("", "--weights", "no such emotion in the file (it has: " + available() + ")",
-                                 name));
-        if (std::find(named.begin(), named.end(), index) != named.end())
-            throw Error(ErrorKind::Usage, describe("", "--weights", "emotion named twice", name));
-        named.push_back(index);
-        w[index] = float(x);
+                        describe("", "--weights", "no such field in the file (it has: " + available() + ")", name));
+        for (const mimik_term& t : terms)
+            if (t.kind == term.kind && t.index == term.index)
+                throw Error(ErrorKind::Usage, describe("", "--weights", "field named twice", name));
+        term.weight = float(x);
+        terms.push_back(term);
     }
-    return w;
+    return terms;
 }
 
 void parse_size(const std::string& spec, const std::string& flag, int& width, int& height) {

@@ -34,8 +34,13 @@ public:
     // rest mesh's bounds, so every mix of one avatar is framed alike.
     Image render(const std::vector<float>& weights, float yaw_degrees);
     Image render(const std::vector<float>& weights) { return render(weights, view_.yaw_degrees); }
+    // Any fields of any kinds (emotions, action units, blendshapes, muscles).
+    Image render(const std::vector<mimik_term>& terms, float yaw_degrees);
+    Image render(const std::vector<mimik_term>& terms) { return render(terms, view_.yaw_degrees); }
 
 private:
+    Image draw(float yaw_degrees);  // the blended positions_ and normals_, lit and framed
+
     const mimik_avatar* avatar_;
     RenderView view_;
     mimik_renderer* renderer_ = nullptr;
@@ -43,9 +48,12 @@ private:
     std::vector<uint8_t> rgba_;
 };
 
-// "happiness=0.7,surprise=0.3" -> one weight per emotion of avatar (others 0).
-// Throws Error(Usage) naming the flag and the bad entry, listing the emotions.
-std::vector<float> parse_weights(const mimik_avatar* avatar, const std::string& spec);
+// "happiness=0.7,AU26=1,jawOpen=0.5" -> one term per named field of avatar:
+// each name is looked up among the emotions, then the action units, the
+// blendshapes and the muscles (whichever the file stores). Throws
+// Error(Usage) naming the flag and the bad entry, listing the emotions and
+// how many fields of the other kinds the file has.
+std::vector<mimik_term> parse_weights(const mimik_avatar* avatar, const std::string& spec);
 
 // "640x480" -> width, height. Throws Error(Usage) naming flag and value.
 void parse_size(const std::string& spec, const std::string& flag, int& width, int& height);

@@ -77,6 +77,24 @@ std::string known_file(const fs::path& dir) {
     return path;
 }
 
+// The known face with an action unit and a blendshape (copies of surprise).
+std::string known_file_with_units(const fs::path& dir) {
+    const std::string path = (dir / "known_units.mimik").string();
+    mimik::MimikAsset a = mimik::test_face(20, 16);
+    mimik::AssetField au = a.fields.front(), shape = a.fields.front();
+    au.kind = MIMIK_FIELD_ACTION_UNIT;
+    au.name = "AU26";
+    shape.kind = MIMIK_FIELD_BLENDSHAPE;
+    shape.name = "jawOpen";
+    a.fields.push_back(au);
+    a.fields.push_back(shape);
+    mimik::WriteOptions o;
+    o.encoding = mimik::FieldEncoding::Int16;
+    o.block_size = 64;
+    mimik::write_mimik(path, a, o);
+    return path;
+}
+
 std::vector<std::string> temporaries(const fs::path& dir) {
     std::vector<std::string> t;
     for (const auto& e : fs::recursive_directory_iterator(dir))
@@ -140,7 +158,17 @@ TEST_CASE("cli.usage_errors: bad flags and values exit 2 with a message") {
     CHECK(contains(r.out, "lots"));
     r = run("render " + file + " --weights happiness=0.5,surprise=0.2,happiness=0.7 --out " + (d / "x.png").string());
     CHECK(r.code == 2);
-    CHECK(contains(r.out, "--weights: emotion named twice (got happiness)"));
+    CHECK(contains(r.out, "--weights: field named twice (got happiness)"));
+    // Any stored field, of any kind: an action unit and a blendshape with an emotion.
+    const std::string units = known_file_with_units(d), au = (d / "au.png").string();
+    CHECK(run("render " + units + " --weights AU26=1,jawOpen=0.5,happiness=0.2 --out " + au + " --size 64x64").code == 0);
+    CHECK(fs::exists(au));
+    r = run("render " + units + " --weights AU26=1,AU26=0.5 --out " + (d / "x.png").string());
+    CHECK(r.code == 2);
+    CHECK(contains(r.out, "field named twice (got AU26)"));
+    r = run("render " + units + " --weights AU99=1 --out " + (d / "x.png").string());
+    CHECK(r.code == 2);
+    CHECK(contains(r.out, "1 action units; 1 blendshapes"));
     r = run("render " + file + " --out " + (d / "x.jpg").string());
     CHECK(r.code == 2);
     CHECK(contains(r.out, "--out: render writes PNG: the name must end in .png (got " + (d / "x.jpg").string()));
