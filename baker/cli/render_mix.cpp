@@ -27,20 +27,10 @@ MixRenderer::MixRenderer(const mimik_avatar* avatar, const RenderView& view)
 MixRenderer::~MixRenderer() { mimik_renderer_destroy(renderer_); }
 
 Image MixRenderer::render(const std::vector<float>& weights, float yaw_degrees) {
-    mimik_blend_desc blend{};
-    blend.kind = MIMIK_FIELD_EMOTION;
-    blend.weights = weights.data();
-    blend.weight_count = uint32_t(weights.size());
-    blend.positions = positions_.data();
-    blend.positions_count = positions_.size();
-    blend.normals = normals_.data();
-    blend.normals_count = normals_.size();
-    blend.normal_mode = view_.normals;
-    blend.simd = MIMIK_SIMD_AUTO;
-    const mimik_result r = mimik_blend(avatar_, &blend);
-    if (r != MIMIK_SUCCESS)
-        throw Error(ErrorKind::Internal, std::string("mimik_blend failed: ") + mimik_result_string(r));
-    return draw(yaw_degrees);
+    // The emotions in file order: mimik_blend_terms gives mimik_blend's bits.
+    std::vector<mimik_term> terms;
+    for (size_t i = 0; i < weights.size(); ++i) terms.push_back({MIMIK_FIELD_EMOTION, uint32_t(i), weights[i]});
+    return render(terms, yaw_degrees);
 }
 
 Image MixRenderer::render(const std::vector<mimik_term>& terms, float yaw_degrees) {
@@ -60,7 +50,6 @@ Image MixRenderer::render(const std::vector<mimik_term>& terms, float yaw_degree
 }
 
 Image MixRenderer::draw(float yaw_degrees) {
-
     mimik_mesh_view mesh{};
     mesh.positions = positions_.data();
     mesh.normals = normals_.data();
