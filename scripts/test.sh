@@ -13,13 +13,15 @@
 #               surface, tissue, muscles, export, write, batch and CLI flag
 #               tests; the same build makes the four fuzzers
 #   threads     a ThreadSanitizer build of core: parallel_for (exceptions,
-#               stopping, the shared state)
+#               stopping, the shared state), and of the threaded acquisition
+#               stages on small inputs (the coarse phantom scanned with 1-3
+#               threads, head mask, an exception in the scan's workers, back of
+#               the head)
 #   scalar      the runtime with the scalar blend path forced
 #   fuzzing     the four libFuzzer harnesses (scripts/fuzz.sh), 30 s each
 # --long (with --ci) adds what does not fit CI's budget: the sanitizer unit
-# tests over 5 s, the ThreadSanitizer build of the threaded acquisition stages
-# (the coarse phantom scanned with 1-3 threads, head mask, back of the head,
-# phantom CT, ray casting, tissue layers) and MIMIK_FUZZ_SECONDS (default 600)
+# tests over 5 s, ThreadSanitizer on the full phantom CT and the synthetic CTs
+# (ray casting, tissue layers) and MIMIK_FUZZ_SECONDS (default 600)
 # of fuzzing per harness.
 # Budget: all of .ci/run under ~45 min on a loaded 2-core machine.
 set -euo pipefail
@@ -117,16 +119,16 @@ if [ "$ci" = 1 ]; then
   tflags="-fsanitize=thread -fno-omit-frame-pointer"
   cmake -S "$here" -B "$tsan" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_FLAGS="$tflags" \
     -DCMAKE_CXX_FLAGS="$tflags" -DMIMIK_BUILD_EXAMPLES=OFF -DMIMIK_BUILD_WASM=OFF >/dev/null
-  tsan_targets=(test_core)
-  tsan_tests='^core\.parallel_for$'
+  # parallel_for itself, then the stages that run it, on small inputs: the
+  # coarse phantom made and scanned with 1-3 threads, the phantom's head mask,
+  # an exception inside scan_volume's workers, the back of the head's halves
+  # (cold build of these 5 targets 181 s, their tests 53 s under TSan).
+  tsan_targets=(test_core test_acquire_scan_threads test_acquire_orient_volume test_acquire_volume_hostile test_surface)
+  tsan_tests='^(core\.parallel_for|acquire\.(scan_threads|orient_volume|volume_hostile)|surface\.back_of_head)$'
   if [ "$long" = 1 ]; then
-    # The stages that run parallel_for, on small inputs first: the coarse
-    # phantom made and scanned with 1-3 threads, the phantom's head mask, an
-    # exception inside scan_volume's workers, the back of the head's halves;
-    # then the full phantom and the synthetic CTs (these link mimik_preview:
-    # the whole baker). Not yet timed under TSan.
-    tsan_targets+=(test_acquire_scan_threads test_acquire_orient_volume test_acquire_volume_hostile test_surface
-                   test_acquire_phantom_scan test_acquire_scan_synthetic)
+    # Then the full phantom and the synthetic CTs (these link mimik_preview:
+    # the whole baker).
+    tsan_targets+=(test_acquire_phantom_scan test_acquire_scan_synthetic)
     tsan_tests='^(core\.parallel_for|acquire\.(scan_threads|orient_volume|volume_hostile|phantom_scan|scan_synthetic)|surface\.back_of_head)$'
   fi
   cmake --build "$tsan" --target "${tsan_targets[@]}" -j 2
