@@ -10,6 +10,7 @@ add_library(mimik_bake STATIC
   calibrate_forces.cpp
   landmark_motion.cpp
   lip_contact.cpp
+  facial_motion.cpp
   motion_report.cpp
   nonlinear_fields.cpp
   render_lod.cpp

@@ -3,6 +3,7 @@
 #include "core/error.hpp"
 #include "bake/eyelid_fields.hpp"
 #include "bake/lip_contact.hpp"
+#include "bake/facial_motion.hpp"
 #include "bake/nonlinear_fields.hpp"
 #include "core/json_file.hpp"
 #include "fem/anchor_load.hpp"
@@ -10,7 +11,9 @@
 #include "muscles/muscle_force.hpp"
 #include "muscles/skin_geometry.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <sstream>
 
@@ -26,44 +29,115 @@ FieldRecipe recipe_of(const Activation& a) {
     r.jaw_deg = a.jaw_deg;
     r.lid_l = a.lid_l;
     r.lid_r = a.lid_r;
+    r.jaw_forward_mm = a.jaw_forward_mm;
+    r.jaw_lateral_mm = a.jaw_lateral_mm;
+    r.lips_closed_jaw_deg = a.lips_closed_jaw_deg;
     return r;
 }
 
+// The jaw's rigid movements other than the opening that the bake solves, each
+// with its field (reference 0: none of the FACS table's units uses it).
+std::vector<std::pair<JawMoveField*, MandibleMove>> rigid_jaw_moves(ExpressionBake& b) {
+    std::vector<std::pair<JawMoveField*, MandibleMove>> moves;
+    if (!b.has_jaw) return moves;
+    if (b.jaw_forward.baked()) moves.push_back({&b.jaw_forward, jaw_protrusion(b.jaw_axis, b.jaw_forward.reference)});
+    if (b.jaw_left.baked()) moves.push_back({&b.jaw_left, jaw_laterotrusion(b.jaw_axis, b.jaw_left.reference)});
+    if (b.jaw_right.baked()) moves.push_back({&b.jaw_right, jaw_laterotrusion(b.jaw_axis, -b.jaw_right.reference)});
+    return moves;
+}
+
+// Where the solution of load i goes: the muscles in bake order, the jaw, then
+// the rigid movements of rigid_jaw_moves.
+struct FieldSlot {
+    std::string name;
+    Eigen::MatrixXd* field;
+    Eigen::VectorXd* coefficients;
+};
+std::vector<FieldSlot> field_slots(ExpressionBake& b) {
+    std::vector<FieldSlot> slots;
+    for (size_t m = 0; m < b.muscles.size(); ++m) slots.push_back({b.muscle_names[m], nullptr, nullptr});
+    if (b.has_jaw) slots.push_back({"jaw", &b.jaw_field, &b.jaw_coefficients});
+    for (auto& [f, move] : rigid_jaw_moves(b)) slots.push_back({f->name, &f->field, &f->coefficients});
+    return slots;
+}
+
 // The unit fields (muscles, then the jaw) whose lips cross are solved again
-// with the lips tied (bake/lip_contact.hpp).
-void resolve_pressed_lips(const HeadModel& head, const BakeOptions& options, const std::vector<fem::Load>& loads,
-                          ExpressionBake& b, Progress& progress) {
+// with the lips tied (bake/lip_contact.hpp), and so is the jaw's opening for AU
+// 8's field: the jaw opened behind tied lips less the jaw's field as stored,
+// scaled to lips_closed.reference (a head without a mouth cut has no lips to
+// close: that field stays unbaked). One factorisation of the tied skin for all.
+void solve_tied_lips(const HeadModel& head, const BakeOptions& options, const std::vector<fem::Load>& loads,
+                     ExpressionBake& b, Progress& progress) {
+    const std::vector<FieldSlot> slots = field_slots(b);
+    auto field_of = [&](size_t i) -> const Eigen::MatrixXd& {
+        return slots[i].field ? *slots[i].field : b.muscle_fields[i];
+    };
+    // The jaw's thrust and sideways moves slide the lower lip along the upper
+    // one (the lips' wet contact has next to no friction: ARKit's reference
+    // shapes move the upper lip 0.3 and 1.7 mm where the lower moves 9.6 and
+    // 7.9): a tie would glue the lips and drag the upper lip with the jaw, so
+    // these keep their free solutions and the log says how far the lips overlap.
+    const size_t jaw_load = b.muscles.size(), first_move = jaw_load + (b.has_jaw ? 1 : 0);
     std::vector<size_t> pressed;
+    std::ostringstream sliding;
     for (size_t i = 0; i < loads.size(); ++i) {
-        const Eigen::MatrixXd& field = i < b.muscle_fields.size() ? b.muscle_fields[i] : b.jaw_field;
-        if (lip_crossing_mm(head, field) > kLipCrossingToleranceMm) pressed.push_back(i);
+        const double crossing = lip_crossing_mm(head, field_of(i));
+        if (crossing <= kLipCrossingToleranceMm) continue;
+        if (i < first_move) {
+            pressed.push_back(i);
+        } else {
+            char mm[32];
+            std::snprintf(mm, sizeof mm, " %.1f mm", crossing);
+            sliding << (sliding.tellp() > 0 ? ", " : "") << slots[i].name << mm;
+        }
     }
-    if (pressed.empty()) return;
+    if (sliding.tellp() > 0)
+        progress.info("the lower lip slides over the upper one (kept free, not tied): " + sliding.str());
+    bool cut = false;
+    for (const SkinCut& c : head.cuts) cut = cut || (c.name == "mouth" && !c.pairs.empty());
+    if (b.lips_closed.baked() && !(cut && b.has_jaw)) {
+        progress.info(head.source + " has no mouth cut: no field closes its lips (" + b.lips_closed.name +
+                      ", AU 8, is not baked)");
+        b.lips_closed.reference = 0;
+    }
+    const bool closing = b.lips_closed.baked();
+    if (pressed.empty() && !closing) return;
     progress.begin("lip contact", 0);
     const fem::SkinSolver tied(lips_tied_model(head), options.solver);
     std::vector<fem::Load> again;
     for (size_t i : pressed) again.push_back(loads[i]);
+    if (closing) again.push_back(loads[jaw_load]);
     const std::vector<fem::Solution> sol = tied.solve(again);
+    for (size_t k = 0; k < sol.size(); ++k)
+        if (!sol[k].displacement.allFinite() || sol[k].residual > kMaxResidual)
+            throw Error(ErrorKind::Numerical, head.source + ": the lips-tied solve of " +
+                                                  (k < pressed.size() ? slots[pressed[k]].name : std::string("jaw")) +
+                                                  " has residual " + std::to_string(sol[k].residual));
     std::ostringstream names;
     for (size_t k = 0; k < pressed.size(); ++k) {
         const size_t i = pressed[k];
-        const std::string what = i < b.muscles.size() ? b.muscle_names[i] : std::string("jaw");
-        if (!sol[k].displacement.allFinite() || sol[k].residual > kMaxResidual)
-            throw Error(ErrorKind::Numerical, head.source + ": the lips-tied solve of " + what + " has residual " +
-                                                  std::to_string(sol[k].residual));
         b.residuals[i] = sol[k].residual;
-        if (i < b.muscle_fields.size()) {
+        if (slots[i].field) {
+            *slots[i].field = sol[k].displacement;
+            *slots[i].coefficients = sol[k].coefficients;
+        } else {
             b.muscle_fields[i] = sol[k].displacement;
             b.muscle_coefficients[i] = sol[k].coefficients;
-        } else {
-            b.jaw_field = sol[k].displacement;
-            b.jaw_coefficients = sol[k].coefficients;
         }
-        b.lips_pressed.push_back(what);
-        names << (k ? ", " : "") << what;
+        b.lips_pressed.push_back(slots[i].name);
+        names << (k ? ", " : "") << slots[i].name;
     }
-    progress.end(std::to_string(pressed.size()) + " fields press the lips together, solved with the lips tied: " +
-                 names.str());
+    std::string done = std::to_string(pressed.size()) + " fields press the lips together, solved with the lips tied" +
+                       (pressed.empty() ? "" : ": " + names.str());
+    if (closing) {
+        const fem::Solution& s = sol.back();
+        b.residuals.push_back(s.residual);
+        const double share = b.lips_closed.reference / b.jaw_axis.reference_deg;
+        b.lips_closed.field = share * (s.displacement - b.jaw_field);
+        b.lips_closed.coefficients = share * (s.coefficients - b.jaw_coefficients);
+        done += "; " + b.lips_closed.name + ": the jaw opened behind tied lips less its field";
+    }
+    progress.end(done);
 }
 
 void solve_linear(const HeadModel& head, const BakeOptions& options, ExpressionBake& b, Progress& progress) {
@@ -90,23 +164,31 @@ void solve_linear(const HeadModel& head, const BakeOptions& options, ExpressionB
         l.prescribed = motion.node_displacement;  // read at held (rigid) nodes only
         loads.push_back(std::move(l));
     }
+    for (const auto& [f, move] : rigid_jaw_moves(b)) {
+        const JawMotion motion = jaw_motion(head, move);
+        fem::Load l;
+        l.force = solver.anchor_load(motion.anchor_displacement);
+        l.prescribed = motion.node_displacement;
+        loads.push_back(std::move(l));
+    }
+    const std::vector<FieldSlot> slots = field_slots(b);
     const std::vector<fem::Solution> solutions = solver.solve(loads);
     b.stats = solver.stats();
     for (size_t i = 0; i < solutions.size(); ++i) {
         const fem::Solution& s = solutions[i];
         b.residuals.push_back(s.residual);
-        const std::string what = i < b.muscles.size() ? b.muscle_names[i] : std::string("jaw");
+        const std::string& what = slots[i].name;
         if (!s.displacement.allFinite())
             throw Error(ErrorKind::Numerical, head.source + ": the field of " + what + " is not finite");
         if (s.residual > kMaxResidual)
             throw Error(ErrorKind::Numerical, head.source + ": the solve of " + what + " has residual " +
                                                   std::to_string(s.residual) + " (> 1e-6)");
-        if (i < b.muscles.size()) {
+        if (slots[i].field) {
+            *slots[i].field = s.displacement;
+            *slots[i].coefficients = s.coefficients;
+        } else {
             b.muscle_fields.push_back(s.displacement);
             b.muscle_coefficients.push_back(s.coefficients);
-        } else {
-            b.jaw_field = s.displacement;
-            b.jaw_coefficients = s.coefficients;
         }
     }
     {
@@ -116,7 +198,7 @@ void solve_linear(const HeadModel& head, const BakeOptions& options, ExpressionB
         s << loads.size() << " fields in one block, " << b.stats.solve_seconds << " s, max residual " << worst;
         progress.end(s.str());
     }
-    resolve_pressed_lips(head, options, loads, b, progress);
+    solve_tied_lips(head, options, loads, b, progress);
 }
 
 // The nonlinear skin: every field by Newton at full intensity; muscle forces
@@ -137,8 +219,16 @@ void solve_nonlinear(const HeadModel& head, const SkinGeometry& geometry, const 
     // the jaw field at full intensity: the largest opening (JawAxis::max_deg);
     // smaller angles scale it (the blend formula), the metadata says so
     if (b.has_jaw) b.jaw_axis.reference_deg = b.jaw_axis.max_deg;
+    // The nonlinear skin knows no lip contact yet: no field closes the lips.
+    if (b.lips_closed.baked()) {
+        progress.warn("the nonlinear skin has no lip contact: " + b.lips_closed.name +
+                      " (AU 8, lips toward each other) is not baked");
+        b.lips_closed.reference = 0;
+    }
+    std::vector<std::pair<std::string, MandibleMove>> moves;
+    for (const auto& [field, move] : rigid_jaw_moves(b)) moves.push_back({field->name, move});
     const NonlinearFields f = solve_nonlinear_fields(head, b.muscle_names, forces, b.has_jaw ? &b.jaw_axis : nullptr,
-                                                     b.jaw_axis.reference_deg, options.threads, progress);
+                                                     b.jaw_axis.reference_deg, options.threads, progress, moves);
     b.skin = "nonlinear";
     b.stats.backend = "Newton, CHOLMOD refactorised";
     b.stats.nodes = head.V.rows();
@@ -163,10 +253,17 @@ void solve_nonlinear(const HeadModel& head, const SkinGeometry& geometry, const 
         b.jaw_field = f.jaw.displacement;
         b.jaw_coefficients = f.jaw.coefficients;
     }
+    const auto rigid = rigid_jaw_moves(b);
+    for (size_t i = 0; i < rigid.size() && i < f.moves.size(); ++i) {
+        keep(f.moves[i], rigid[i].first->name);
+        rigid[i].first->field = f.moves[i].displacement;
+        rigid[i].first->coefficients = f.moves[i].coefficients;
+    }
     std::ostringstream s;
     double worst = 0;
     int factorisations = f.jaw.iterations;
     for (const auto& m : f.muscles) factorisations += m.iterations;
+    for (const auto& m : f.moves) factorisations += m.iterations;
     for (double r : b.residuals) worst = std::max(worst, r);
     s << b.residuals.size() << " fields by Newton, " << factorisations << " factorisations, " << f.seconds
       << " s, max residual " << worst;
@@ -181,6 +278,18 @@ int ExpressionBake::muscle_index(const std::string& name) const {
     return -1;
 }
 
+std::vector<std::pair<const JawMoveField*, double>> ExpressionBake::jaw_move_terms(const FieldRecipe& r) const {
+    std::vector<std::pair<const JawMoveField*, double>> terms;
+    if (!has_jaw) return terms;
+    auto add = [&](const JawMoveField& f, double amount) {
+        if (amount != 0 && f.baked()) terms.push_back({&f, amount / f.reference});
+    };
+    add(jaw_forward, r.jaw_forward_mm);
+    add(r.jaw_lateral_mm > 0 ? jaw_left : jaw_right, std::abs(r.jaw_lateral_mm));
+    add(lips_closed, r.lips_closed_jaw_deg);
+    return terms;
+}
+
 Eigen::MatrixXd ExpressionBake::field(const FieldRecipe& recipe) const {
     const Eigen::Index n = muscle_fields.empty() ? jaw_field.rows() : muscle_fields.front().rows();
     Eigen::MatrixXd u = Eigen::MatrixXd::Zero(n, 3);
@@ -189,6 +298,7 @@ Eigen::MatrixXd ExpressionBake::field(const FieldRecipe& recipe) const {
         if (a != 0) u += a * muscle_fields[m];
     }
     if (recipe.jaw_deg != 0 && has_jaw) u += (recipe.jaw_deg / jaw_axis.reference_deg) * jaw_field;
+    for (const auto& [f, share] : jaw_move_terms(recipe)) u += share * f->field;
     for (size_t e = 0; e < lid_fields.size(); ++e)
         if (lid_weight(recipe, e) != 0) u += lid_weight(recipe, e) * lid_fields[e];
     return u;
@@ -202,6 +312,7 @@ Eigen::VectorXd ExpressionBake::coefficients(const FieldRecipe& recipe) const {
         if (a != 0) c += a * muscle_coefficients[m];
     }
     if (recipe.jaw_deg != 0 && has_jaw) c += (recipe.jaw_deg / jaw_axis.reference_deg) * jaw_coefficients;
+    for (const auto& [f, share] : jaw_move_terms(recipe)) c += share * f->coefficients;
     for (size_t e = 0; e < lid_coefficients.size(); ++e)
         if (lid_weight(recipe, e) != 0) c += lid_weight(recipe, e) * lid_coefficients[e];
     return c;
@@ -224,7 +335,21 @@ ExpressionBake bake_expressions(const HeadModel& head, const BakeOptions& option
         b.muscle_forces.push_back(muscle_force(head, geometry, m));
     }
     b.has_jaw = options.jaw;
-    if (b.has_jaw) b.jaw_axis = place_jaw(head, b.muscle_template);
+    if (b.has_jaw) {
+        b.jaw_axis = place_jaw(head, b.muscle_template);
+        b.jaw_axis.incisal_point =
+            lower_incisal_point(head, b.jaw_axis, default_facial_motion().incisal_radius_mm);
+    }
+    b.jaw_forward.name = "jaw_forward";
+    b.jaw_left.name = "jaw_left";
+    b.jaw_right.name = "jaw_right";
+    b.lips_closed.name = "lips_closed";
+    if (b.has_jaw) {
+        const FacsTable::JawMoveReferences ref = b.facs.jaw_move_references();
+        b.jaw_forward.reference = ref.forward_mm;
+        b.jaw_left.reference = b.jaw_right.reference = ref.lateral_mm;
+        b.lips_closed.reference = ref.lips_closed_jaw_deg;
+    }
     {
         std::ostringstream s;
         s << b.muscles.size() << " muscles placed" << (b.has_jaw ? " + jaw" : "");
@@ -247,6 +372,11 @@ ExpressionBake bake_expressions(const HeadModel& head, const BakeOptions& option
     }
 
     for (const ActionUnit& au : b.facs.action_units) {
+        // A sideways unit has no field of both sides (its side is the direction:
+        // the blendshapes' L30 / R30).
+        if (au.sideways()) continue;
+        // AU 8 without its field (no mouth cut, the nonlinear skin) is not baked.
+        if (au.lips_closed_jaw_deg != 0 && !b.lips_closed.baked()) continue;
         EmotionTerm full;
         full.au = au.number;
         full.intensity = 1.0;

@@ -10,6 +10,14 @@
 // field of the jaw rotated by theta_ref (JawAxis::reference_deg). The jaw part is
 // linearised in the angle; the baked reference rotation itself is exact. U_lid,e
 // closes the eyelids of an open eye (eyelid_fields.hpp), c_e from AU 43 / 45.
+// The jaw's other movements add their unit fields the same way, each solved
+// at its reference (the largest of the FACS table's units that use it) and
+// scaled by recipe / reference: U_forward (protrusion, AU 29), U_left and
+// U_right (laterotrusion toward the subject's left / right, AU 30 with a side;
+// a recipe's lateral mm > 0 takes U_left, < 0 U_right) and U_lips_closed (AU 8:
+// the jaw's opening solved with the lips tied, less its free solve, so
+// (theta / theta_ref) U_jaw + (theta / theta_ref) U_lips_closed is the jaw
+// opened by theta behind closed lips).
 // With the nonlinear skin (BakeOptions::skin) every field is solved at full
 // intensity by Newton (muscles at activation 1, their forces on the deformed
 // surface; the jaw at JawAxis::max_deg, which becomes theta_ref), and the same
@@ -52,6 +60,20 @@ struct FieldRecipe {
     Eigen::VectorXd muscles;  // activation per muscle (bake order)
     double jaw_deg = 0;       // mandible rotation (degrees, opening positive)
     double lid_l = 0, lid_r = 0;  // eyelid closure of the subject's left / right eye (0 .. 1)
+    double jaw_forward_mm = 0;    // protrusion (mm)
+    double jaw_lateral_mm = 0;    // laterotrusion at the incisal point, + toward the subject's left (mm)
+    double lips_closed_jaw_deg = 0;  // lips held closed against a jaw opening of this angle (degrees)
+};
+
+// One of the jaw's rigid movements besides the opening, solved at reference
+// (mm, or degrees for lips_closed); empty (reference 0) when no unit of the
+// FACS table uses it.
+struct JawMoveField {
+    std::string name;         // "jaw_forward", "jaw_left", "jaw_right", "lips_closed"
+    double reference = 0;     // the movement the field was solved at
+    Eigen::MatrixXd field;    // #V x 3 (mm)
+    Eigen::VectorXd coefficients;
+    bool baked() const { return reference > 0; }
 };
 
 struct ExpressionBake {
@@ -68,6 +90,9 @@ struct ExpressionBake {
     std::vector<Eigen::VectorXd> muscle_coefficients;  // per muscle, FEM coefficients (Solution layout)
     Eigen::MatrixXd jaw_field;                 // #V x 3 (mm) at reference_deg, or empty
     Eigen::VectorXd jaw_coefficients;
+    JawMoveField jaw_forward, jaw_left, jaw_right, lips_closed;
+    // The share of each movement field in a recipe: recipe / reference.
+    std::vector<std::pair<const JawMoveField*, double>> jaw_move_terms(const FieldRecipe& r) const;
     // The eyelids' closing (bake/eyelid_fields.hpp) of each open eye: "lid_l", "lid_r".
     std::vector<std::string> lid_names;
     std::vector<Eigen::MatrixXd> lid_fields;   // #V x 3 (mm) at full closure

@@ -106,8 +106,18 @@ BlendshapeRecipes blendshape_recipes(const BlendshapeTable& table, const Express
                 missing.push_back(action_unit_code(u.au) + ", which " + bake.facs.path + " lacks");
                 continue;
             }
-            if (au->jaw_deg != 0 && !bake.has_jaw) {
-                missing.push_back(action_unit_code(u.au) + "'s jaw rotation, which this bake has no jaw field for");
+            const bool jaw_moves = au->jaw_deg != 0 || au->jaw_forward_mm != 0 || au->sideways() ||
+                                   au->lips_closed_jaw_deg != 0;
+            if (jaw_moves && !bake.has_jaw) {
+                missing.push_back(action_unit_code(u.au) + "'s jaw motion, which this bake has no jaw field for");
+                continue;
+            }
+            if (au->sideways() && u.side == 'B') {
+                missing.push_back(action_unit_code(u.au) + " with a side (L or R: the direction the jaw moves)");
+                continue;
+            }
+            if (au->lips_closed_jaw_deg != 0 && !bake.lips_closed.baked()) {
+                missing.push_back(action_unit_code(u.au) + "'s closing of the lips, which this bake has no field for");
                 continue;
             }
             for (const auto& mw : au->muscles) {
@@ -118,7 +128,12 @@ BlendshapeRecipes blendshape_recipes(const BlendshapeTable& table, const Express
                 if (u.side != 'B') share = side == 'm' ? 0.5 : side == (u.side == 'L' ? 'l' : 'r') ? 1.0 : 0.0;
                 r.recipe.muscles(m) += u.intensity * share * mw.second;
             }
-            r.recipe.jaw_deg += u.intensity * (u.side == 'B' ? 1.0 : 0.5) * au->jaw_deg;
+            const double half = u.side == 'B' ? 1.0 : 0.5;
+            r.recipe.jaw_deg += u.intensity * half * au->jaw_deg;
+            r.recipe.jaw_forward_mm += u.intensity * half * au->jaw_forward_mm;
+            r.recipe.lips_closed_jaw_deg += u.intensity * half * au->lips_closed_jaw_deg;
+            // a sideways unit's side is its direction, at full excursion
+            r.recipe.jaw_lateral_mm += u.intensity * (u.side == 'L' ? 1.0 : -1.0) * au->jaw_lateral_mm;
             if (u.side != 'R') r.recipe.lid_l += u.intensity * au->lids;
             if (u.side != 'L') r.recipe.lid_r += u.intensity * au->lids;
         }

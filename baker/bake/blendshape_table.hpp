@@ -10,7 +10,12 @@
 //
 //   recipe(shape) = sum over its units k of intensity_k * side_k(AU_k)
 //   side_L(AU) = sum over the AU's muscles m of w_m * (1 if m is left,
-//                1/2 if mid-line, 0 if right), jaw_deg / 2
+//                1/2 if mid-line, 0 if right), jaw_deg / 2 (and half the
+//                protrusion and lip closing)
+//
+// except the sideways unit (AU 30), whose side is the direction the jaw moves:
+// L30 carries the jaw its whole excursion toward the subject's left, R30 toward
+// the right, and "30" alone is skipped (reported like a missing unit).
 
 #include "bake/bake_expressions.hpp"
 #include "core/progress.hpp"

@@ -5,6 +5,7 @@
 // head does (the action units of the movement at full intensity, summed).
 
 #include "bake/bake_expressions.hpp"
+#include "bake/facial_motion.hpp"
 #include "bake/landmark_motion.hpp"
 
 #include <nlohmann/json.hpp>
@@ -13,37 +14,6 @@
 #include <vector>
 
 namespace mimik {
-
-// One row of formats/facial_motion.json "displacements".
-struct MotionMeasurement {
-    std::string movement;      // "maximal smile"
-    std::string action_units;  // "6+12"
-    std::string landmark;      // "mouth_corner" (both sides), "lip_gap", "chin", ...
-    double lo_mm = 0, hi_mm = 0;  // the measured range: mean -/+ sd, the given range, or [0, max]
-    double mean_mm = 0;        // the mean, or the midpoint of a range
-    std::string study;         // key of "studies"
-    bool calibrate = false;    // used by the muscle calibration
-    std::string direction;
-};
-
-struct FacialMotionData {
-    std::string path;
-    std::vector<MotionMeasurement> displacements;
-    double au26_deg = 0, au27_deg = 0;       // jaw angles of AU 26 / 27 at full intensity
-    double specific_tension_kpa = 0;        // of human muscle in vivo
-    // Measured closing forces of the sphincters (muscles.sphincter_forces): the
-    // force group they fix and the force (N; a range's geometric mean).
-    struct SphincterForce {
-        std::string group;
-        double force_n = 0;
-    };
-    std::vector<SphincterForce> sphincter_forces;
-};
-
-// Reads and validates formats/facial_motion.json; throws Error(Input) naming the
-// file, the field and the value.
-FacialMotionData load_facial_motion(const std::string& path);
-FacialMotionData default_facial_motion();
 
 // What this head does for one measurement: the value per side (or one value).
 struct MeasuredCheck {

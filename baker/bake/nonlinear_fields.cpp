@@ -24,7 +24,8 @@ std::string residual_history_text(const fem::NonlinearSolution& s) {
 
 NonlinearFields solve_nonlinear_fields(const HeadModel& head, const std::vector<std::string>& names,
                                        const std::vector<MuscleForceAt>& muscles, const JawAxis* jaw,
-                                       double jaw_deg, int threads, Progress& progress) {
+                                       double jaw_deg, int threads, Progress& progress,
+                                       const std::vector<std::pair<std::string, MandibleMove>>& moves) {
     const auto t0 = std::chrono::steady_clock::now();
     const bool labelled = head.bone.size() == head.V.rows();
     fem::RigidBodies bodies;
@@ -64,6 +65,22 @@ NonlinearFields solve_nonlinear_fields(const HeadModel& head, const std::vector<
         l.bodies[1].angle_rad = jaw_deg * M_PI / 180.0;
         loads.push_back(std::move(l));
     }
+    for (const auto& [name, move] : moves) {
+        fem::NonlinearLoad l;
+        l.bodies.resize(2);
+        l.bodies[1].pivot = move.pivot;
+        l.bodies[1].axis = move.axis;
+        l.bodies[1].angle_rad = move.angle_deg * M_PI / 180.0;
+        l.bodies[1].translation = move.translation;
+        loads.push_back(std::move(l));
+    }
+    // the name of load j in messages
+    const std::size_t first_move = muscles.size() + (jaw ? 1 : 0);
+    auto field_name = [&](std::size_t j) {
+        return j < muscles.size() ? (j < names.size() ? names[j] : "muscle " + std::to_string(j))
+               : j < first_move   ? std::string("jaw")
+                                  : moves[j - first_move].first;
+    };
     std::vector<fem::NonlinearSolution> solutions;
     try {
         solutions = solver.solve(loads);
@@ -74,7 +91,7 @@ NonlinearFields solve_nonlinear_fields(const HeadModel& head, const std::vector<
             const std::string key = "load " + std::to_string(j);
             const std::size_t at = what.find(key);
             if (at != std::string::npos) {
-                what.replace(at, key.size(), j < names.size() ? "the field of " + names[j] : std::string("the jaw field"));
+                what.replace(at, key.size(), "the field of " + field_name(j));
                 break;
             }
         }
@@ -83,12 +100,13 @@ NonlinearFields solve_nonlinear_fields(const HeadModel& head, const std::vector<
     NonlinearFields out;
     out.unknowns = static_cast<long>(solver.unknowns().free_unknowns.size());
     for (std::size_t j = 0; j < solutions.size(); ++j) {
-        const std::string what = j < names.size() ? names[j] : std::string("jaw");
-        progress.info(what + ": " + residual_history_text(solutions[j]));
+        progress.info(field_name(j) + ": " + residual_history_text(solutions[j]));
         if (j < muscles.size())
             out.muscles.push_back(std::move(solutions[j]));
-        else
+        else if (j < first_move)
             out.jaw = std::move(solutions[j]);
+        else
+            out.moves.push_back(std::move(solutions[j]));
     }
     out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return out;

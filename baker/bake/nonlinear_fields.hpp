@@ -27,6 +27,7 @@ using MuscleForceAt = std::function<Eigen::MatrixXd(const Eigen::MatrixXd& V)>;
 struct NonlinearFields {
     std::vector<fem::NonlinearSolution> muscles;  // per muscle, bake order
     fem::NonlinearSolution jaw;                   // at jaw_deg, if a jaw was given
+    std::vector<fem::NonlinearSolution> moves;    // per mandible move, in order
     long unknowns = 0;
     double seconds = 0;
 };
@@ -35,11 +36,14 @@ struct NonlinearFields {
 // names         muscle names for messages and the log
 // jaw           the condyle axis, or null for no jaw field
 // jaw_deg       the angle of the jaw field (degrees, opening positive)
+// moves         further rigid motions of the mandible, each a field of its own
+//               (name for messages, motion)
 // threads       fields solved at the same time
 // Throws Error(Numerical) naming the field if Newton fails.
 NonlinearFields solve_nonlinear_fields(const HeadModel& head, const std::vector<std::string>& names,
                                        const std::vector<MuscleForceAt>& muscles, const JawAxis* jaw,
-                                       double jaw_deg, int threads, Progress& progress);
+                                       double jaw_deg, int threads, Progress& progress,
+                                       const std::vector<std::pair<std::string, MandibleMove>>& moves = {});
 
 // "12 Newton steps, residual 1.0e+00 3.2e-02 ... 4.1e-11" for the log.
 std::string residual_history_text(const fem::NonlinearSolution& s);

@@ -74,6 +74,13 @@ nlohmann::json muscle_metadata(const PlacedMuscle& m) {
     return j;
 }
 
+// The jaw's movements besides the opening in a recipe, where it has them.
+void add_jaw_moves(nlohmann::json& j, const FieldRecipe& r) {
+    if (r.jaw_forward_mm != 0) j["jaw_forward_mm"] = r.jaw_forward_mm;
+    if (r.jaw_lateral_mm != 0) j["jaw_lateral_mm"] = r.jaw_lateral_mm;
+    if (r.lips_closed_jaw_deg != 0) j["lips_closed_jaw_deg"] = r.lips_closed_jaw_deg;
+}
+
 }  // namespace
 
 nlohmann::json bake_metadata(const HeadModel& head, const ExpressionBake& b, const AssetOptions& options) {
@@ -87,15 +94,25 @@ nlohmann::json bake_metadata(const HeadModel& head, const ExpressionBake& b, con
     doc["combination"] =
         "field = sum over muscles of activation * MUSCLE field (mm per unit activation) + "
         "jaw_deg / jaw.reference_deg * MUSCLE field \"jaw\" + lid_l * MUSCLE field \"lid_l\" + lid_r * MUSCLE "
-        "field \"lid_r\" (eyelid closure 0..1, eyes that are open only); AU, EMOTION and BLENDSHAPE fields are such sums";
+        "field \"lid_r\" (eyelid closure 0..1, eyes that are open only) + the jaw's other movements, each amount / its "
+        "jaw.moves reference * its MUSCLE field (jaw_forward_mm: \"jaw_forward\"; jaw_lateral_mm > 0: \"jaw_left\", "
+        "< 0: \"jaw_right\"; lips_closed_jaw_deg: \"lips_closed\"); AU, EMOTION and BLENDSHAPE fields are such sums";
     doc["refine_splits"] = options.refine_splits;
     json muscles = json::array();
     for (const PlacedMuscle& m : b.muscles) muscles.push_back(muscle_metadata(m));
     doc["muscles"] = muscles;
-    if (b.has_jaw)
+    if (b.has_jaw) {
         doc["jaw"] = {{"condyle_l", vec(b.jaw_axis.condyle_l)}, {"condyle_r", vec(b.jaw_axis.condyle_r)},
                       {"reference_deg", b.jaw_axis.reference_deg}, {"max_deg", b.jaw_axis.max_deg},
                       {"field", "jaw"}};
+        json moves = json::array();
+        for (const JawMoveField* f : {&b.jaw_forward, &b.jaw_left, &b.jaw_right, &b.lips_closed})
+            if (f->baked())
+                moves.push_back({{"field", f->name},
+                                 {"reference", f->reference},
+                                 {"unit", f == &b.lips_closed ? "degrees of jaw opening" : "mm at the incisal point"}});
+        doc["jaw"]["moves"] = moves;
+    }
     json lids = json::array();
     for (size_t e = 0; e < b.lid_names.size(); ++e) {
         const LidOpening& eye = head.eyes[e];
@@ -113,7 +130,8 @@ nlohmann::json bake_metadata(const HeadModel& head, const ExpressionBake& b, con
         json m = json::object();
         for (const auto& mw : au.muscles) m[mw.first] = mw.second;
         aus.push_back({{"name", au.id()}, {"number", au.number}, {"label", au.name}, {"muscles", m},
-                       {"jaw_deg", au.jaw_deg}, {"lids", au.lids}});
+                       {"jaw_deg", au.jaw_deg}, {"lids", au.lids}, {"jaw_forward_mm", au.jaw_forward_mm},
+                       {"jaw_lateral_mm", au.jaw_lateral_mm}, {"lips_closed_jaw_deg", au.lips_closed_jaw_deg}});
     }
     doc["action_units"] = aus;
     json emotions = json::array();
@@ -126,12 +144,15 @@ nlohmann::json bake_metadata(const HeadModel& head, const ExpressionBake& b, con
                             {"activations", activations(b, b.emotion_recipes[i])},
                             {"jaw_deg", b.emotion_recipes[i].jaw_deg}, {"lid_l", b.emotion_recipes[i].lid_l},
                             {"lid_r", b.emotion_recipes[i].lid_r}});
+        add_jaw_moves(emotions.back(), b.emotion_recipes[i]);
     }
     doc["emotions"] = emotions;
     json shapes = json::array();
-    for (const BlendshapeRecipe& r : options.blendshapes.shapes)
+    for (const BlendshapeRecipe& r : options.blendshapes.shapes) {
         shapes.push_back({{"name", r.name}, {"facs", r.codes}, {"activations", activations(b, r.recipe)},
                           {"jaw_deg", r.recipe.jaw_deg}, {"lid_l", r.recipe.lid_l}, {"lid_r", r.recipe.lid_r}});
+        add_jaw_moves(shapes.back(), r.recipe);
+    }
     doc["blendshapes"] = shapes;
     doc["skipped_blendshapes"] = options.blendshapes.skipped;
     // No timings: the file depends only on the inputs, the options and the
@@ -254,6 +275,8 @@ MimikAsset to_asset(const HeadModel& head, const ExpressionBake& b, const AssetO
         for (size_t m = 0; m < b.muscle_names.size(); ++m)
             add(MIMIK_FIELD_MUSCLE, b.muscle_names[m], b.muscle_coefficients[m]);
         if (b.has_jaw) add(MIMIK_FIELD_MUSCLE, "jaw", b.jaw_coefficients);
+        for (const JawMoveField* f : {&b.jaw_forward, &b.jaw_left, &b.jaw_right, &b.lips_closed})
+            if (b.has_jaw && f->baked()) add(MIMIK_FIELD_MUSCLE, f->name, f->coefficients);
         for (size_t e = 0; e < b.lid_names.size(); ++e) add(MIMIK_FIELD_MUSCLE, b.lid_names[e], b.lid_coefficients[e]);
     }
     if (options.keep_au_fields)

@@ -33,6 +33,11 @@ std::vector<EmotionTerm> parse_facs_recipe(const std::string& recipe, const Facs
         t.au = std::stoi(term.substr(0, k));
         t.letter = term.size() == k + 1 ? term[k] : 'E';
         if (!facs.find(t.au)) fail_input(file, field, "action unit not in " + facs.path, term);
+        if (facs.find(t.au)->sideways())
+            fail_input(file, field,
+                       "moves the jaw to one side, so it needs a side (L or R, as a blendshape's L30 / R30), "
+                       "which a recipe of both sides does not have",
+                       term);
         if (!facs.intensities.count(t.letter))
             fail_input(file, field, "unknown FACS intensity letter (A..E)", term);
         t.intensity = facs.intensity(t.letter, field);
@@ -90,7 +95,11 @@ Activation terms_activation(const std::vector<EmotionTerm>& terms, const FacsTab
         for (const auto& mw : au->muscles)
             for (size_t m = 0; m < muscle_names.size(); ++m)
                 if (muscle_names[m] == mw.first) a.muscles(Eigen::Index(m)) += t.intensity * mw.second;
-        if (with_jaw) a.jaw_deg += t.intensity * au->jaw_deg;
+        if (with_jaw) {
+            a.jaw_deg += t.intensity * au->jaw_deg;
+            a.jaw_forward_mm += t.intensity * au->jaw_forward_mm;
+            a.lips_closed_jaw_deg += t.intensity * au->lips_closed_jaw_deg;
+        }
         a.lid_l += t.intensity * au->lids;
         a.lid_r += t.intensity * au->lids;
     }
@@ -102,7 +111,23 @@ Activation emotion_activation(const Emotion& emotion, const FacsTable& facs,
     if (!emotion.explicit_muscles) return terms_activation(emotion.terms, facs, muscle_names, emotion.jaw);
     Activation a;
     a.muscles = Eigen::VectorXd::Zero(Eigen::Index(muscle_names.size()));
+    // Besides the muscles, the bake's other unit fields as mimik-editor shows
+    // them (a stored MUSCLE field each, activation 1 = the field as baked): the
+    // eyelids' closing and the jaw's other movements at their references.
+    const FacsTable::JawMoveReferences ref = facs.jaw_move_references();
     for (const auto& mw : emotion.muscles) {
+        if (mw.first == "lid_l" || mw.first == "lid_r") {
+            (mw.first == "lid_l" ? a.lid_l : a.lid_r) += mw.second;
+            continue;
+        }
+        if (mw.first == "jaw_forward" || mw.first == "jaw_left" || mw.first == "jaw_right" ||
+            mw.first == "lips_closed") {
+            if (mw.first == "jaw_forward") a.jaw_forward_mm += mw.second * ref.forward_mm;
+            if (mw.first == "jaw_left") a.jaw_lateral_mm += mw.second * ref.lateral_mm;
+            if (mw.first == "jaw_right") a.jaw_lateral_mm -= mw.second * ref.lateral_mm;
+            if (mw.first == "lips_closed") a.lips_closed_jaw_deg += mw.second * ref.lips_closed_jaw_deg;
+            continue;
+        }
         auto it = std::find(muscle_names.begin(), muscle_names.end(), mw.first);
         if (it == muscle_names.end())
             fail_input(emotion.where, "muscles." + mw.first, "no muscle of this name in the bake", mw.first);

@@ -52,6 +52,9 @@ EmotionSet default_emotions(const FacsTable& facs);
 struct Activation {
     Eigen::VectorXd muscles;  // #muscles
     double jaw_deg = 0;
+    double jaw_forward_mm = 0;       // protrusion (mm)
+    double jaw_lateral_mm = 0;       // laterotrusion, + toward the subject's left (mm; lateral units only)
+    double lips_closed_jaw_deg = 0;  // lips held closed against this jaw angle (degrees)
     double lid_l = 0, lid_r = 0;  // eyelid closure (0 .. 1) of the subject's left / right eye
 };
 Activation terms_activation(const std::vector<EmotionTerm>& terms, const FacsTable& facs,

@@ -1,5 +1,7 @@
 #include "muscles/facs_table.hpp"
 
+#include <algorithm>
+
 #include "core/error.hpp"
 #include "core/json_file.hpp"
 
@@ -60,9 +62,26 @@ FacsTable load_facs(const std::string& path, const MuscleTemplate& muscles) {
         }
         au.jaw_deg = n.has("jaw_deg") ? n["jaw_deg"].number(-10.0, 45.0) : 0.0;
         au.lids = n.has("lids") ? n["lids"].number(-1.0, 1.0) : 0.0;  // < 0 opens (AU 5)
+        au.jaw_forward_mm = n.has("jaw_forward_mm") ? n["jaw_forward_mm"].number(0.0, 20.0) : 0.0;
+        au.jaw_lateral_mm = n.has("jaw_lateral_mm") ? n["jaw_lateral_mm"].number(0.0, 20.0) : 0.0;
+        au.lips_closed_jaw_deg = n.has("lips_closed_jaw_deg") ? n["lips_closed_jaw_deg"].number(0.0, 45.0) : 0.0;
+        if (au.sideways() && (au.jaw_deg != 0 || au.jaw_forward_mm != 0 || au.lips_closed_jaw_deg != 0 || au.lids != 0 ||
+                              !au.muscles.empty()))
+            n["jaw_lateral_mm"].fail("a sideways unit moves the jaw only (its side is the direction; muscles, lids "
+                                     "or other jaw motions would be one-sided)");
         t.action_units.push_back(au);
     }
     return t;
+}
+
+FacsTable::JawMoveReferences FacsTable::jaw_move_references() const {
+    JawMoveReferences r;
+    for (const ActionUnit& au : action_units) {
+        r.forward_mm = std::max(r.forward_mm, au.jaw_forward_mm);
+        r.lateral_mm = std::max(r.lateral_mm, au.jaw_lateral_mm);
+        r.lips_closed_jaw_deg = std::max(r.lips_closed_jaw_deg, au.lips_closed_jaw_deg);
+    }
+    return r;
 }
 
 FacsTable default_facs(const MuscleTemplate& muscles) { return load_facs(data_path("facs.json"), muscles); }

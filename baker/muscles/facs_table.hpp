@@ -18,6 +18,17 @@ struct ActionUnit {
     std::vector<std::pair<std::string, double>> muscles;
     double jaw_deg = 0; // mandible rotation at full intensity (degrees, opening positive)
     double lids = 0;    // closure of both eyelids at full intensity (0 open .. 1 closed: AU 43, 45)
+    double jaw_forward_mm = 0;  // protrusion of the mandible at full intensity (mm: AU 29)
+    // Laterotrusion at the lower incisal point at full intensity (mm: AU 30). A
+    // sideways unit needs a side, which names the direction (L30: toward the
+    // subject's left); its bilateral form moves nothing and is not baked.
+    double jaw_lateral_mm = 0;
+    // The lips held together against a jaw opening of this angle at full
+    // intensity (degrees: AU 8, lips toward each other, with AU 26's angle, so
+    // that AU 26 + AU 8 opens the jaw behind closed lips, as a tracker's jawOpen
+    // + mouthClose do).
+    double lips_closed_jaw_deg = 0;
+    bool sideways() const { return jaw_lateral_mm != 0; }
 
     // The standard code, two digits at least ("AU01", "AU12"), as OpenFace and
     // py-feat name action units; the .mimik field and metadata name.
@@ -28,6 +39,13 @@ struct FacsTable {
     std::string path;
     std::map<char, double> intensities;  // 'A'..'E' -> fraction of full activation
     std::vector<ActionUnit> action_units;
+
+    // The references the bake solves the jaw's other movements at: the largest
+    // of the units' (0 where no unit has the movement).
+    struct JawMoveReferences {
+        double forward_mm = 0, lateral_mm = 0, lips_closed_jaw_deg = 0;
+    };
+    JawMoveReferences jaw_move_references() const;
 
     const ActionUnit* find(int number) const;
     // The fraction of a letter; throws Error(Input) naming `where` for an unknown letter.

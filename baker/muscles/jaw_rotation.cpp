@@ -47,9 +47,63 @@ Eigen::Vector3d rotate_about_jaw_axis(const JawAxis& axis, const Eigen::Vector3d
     return c + r * (p - c);
 }
 
-JawMotion jaw_motion(const HeadModel& head, const JawAxis& axis, double angle_deg) {
-    JawMotion m;
+Eigen::Vector3d MandibleMove::apply(const Eigen::Vector3d& p) const {
+    return pivot + Eigen::AngleAxisd(angle_deg * M_PI / 180.0, axis) * (p - pivot) + translation;
+}
+
+MandibleMove jaw_opening(const JawAxis& axis, double angle_deg) {
+    MandibleMove m;
+    m.pivot = axis.centre();
+    m.axis = axis.direction();
     m.angle_deg = angle_deg;
+    return m;
+}
+
+MandibleMove jaw_protrusion(const JawAxis& axis, double mm) {
+    MandibleMove m;
+    m.translation = mm * axis.forward();
+    return m;
+}
+
+Eigen::Vector3d lower_incisal_point(const HeadModel& head, const JawAxis& axis, double radius_mm) {
+    if (!head.landmarks.count("lip_upper") || !head.landmarks.count("lip_lower"))
+        return Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+    const Eigen::Vector3d mouth = 0.5 * (head.landmarks.at("lip_upper") + head.landmarks.at("lip_lower"));
+    const Eigen::Vector3d d = axis.direction(), c = axis.centre();
+    const Eigen::Vector3d out = (mouth - c) - (mouth - c).dot(d) * d;  // from the axis toward the mouth
+    return c + (mouth - c).dot(d) * d + radius_mm * out.normalized();
+}
+
+MandibleMove jaw_laterotrusion(const JawAxis& axis, double mm) {
+    // About up() through the working condyle: the incisal point, in front of it,
+    // goes toward the subject's left for a positive angle.
+    MandibleMove m;
+    m.pivot = mm >= 0 ? axis.condyle_l : axis.condyle_r;
+    m.axis = axis.up();
+    // The excursion is measured sideways at the incisors: the angle phi that
+    // moves the incisal point, at (side, front) = (x, z) from the working
+    // condyle in the jaw's frame, by mm along direction():
+    //   z sin phi + x (cos phi - 1) = mm,  phi = asin((mm + x) / r) - atan2(x, z)
+    // with r = |(x, z)|. Without an incisal point it lies on Bonwill's
+    // equilateral triangle on the condyles.
+    const double span = (axis.condyle_l - axis.condyle_r).norm();
+    double x = (mm >= 0 ? -0.5 : 0.5) * span, z = std::sqrt(3.0) / 2 * span;
+    if (axis.incisal_point.allFinite()) {
+        x = (axis.incisal_point - m.pivot).dot(axis.direction());
+        z = (axis.incisal_point - m.pivot).dot(axis.forward());
+    }
+    const double r = std::hypot(x, z);
+    m.angle_deg = r > std::abs(mm + x) ? (std::asin((mm + x) / r) - std::atan2(x, z)) * 180.0 / M_PI : 0.0;
+    return m;
+}
+
+JawMotion jaw_motion(const HeadModel& head, const JawAxis& axis, double angle_deg) {
+    return jaw_motion(head, jaw_opening(axis, angle_deg));
+}
+
+JawMotion jaw_motion(const HeadModel& head, const MandibleMove& move) {
+    JawMotion m;
+    m.angle_deg = move.angle_deg;
     m.anchor_displacement = Eigen::MatrixXd::Zero(Eigen::Index(head.springs.size()), 3);
     m.node_displacement = Eigen::MatrixXd::Zero(head.V.rows(), 3);
     const bool labelled = head.bone.size() == head.V.rows();
@@ -57,7 +111,7 @@ JawMotion jaw_motion(const HeadModel& head, const JawAxis& axis, double angle_de
         if (head.bone(i) != 2) continue;
         m.mandible_nodes.push_back(i);
         const Eigen::Vector3d x = head.V.row(i).transpose();
-        m.node_displacement.row(i) = (rotate_about_jaw_axis(axis, x, angle_deg) - x).transpose();
+        m.node_displacement.row(i) = (move.apply(x) - x).transpose();
     }
     for (size_t s = 0; s < head.springs.size(); ++s) {
         const Spring& sp = head.springs[s];

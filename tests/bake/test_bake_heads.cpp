@@ -6,6 +6,7 @@
 #include "bake/bake_expressions.hpp"
 #include "bake/calibrate_forces.hpp"
 #include "bake/eyelid_fields.hpp"
+#include "bake/landmark_motion.hpp"
 #include "bake/motion_report.hpp"
 #include "calibration_heads.hpp"
 #include "expression_checks.hpp"
@@ -90,6 +91,51 @@ void check_measured_motion(const HeadModel& head, const ExpressionBake& b, doubl
     CHECK(r.chin_follow >= min_chin_follow);
 }
 
+// The jaw's other movements (AU 8, 29, 30): the lips close behind a dropped jaw,
+// the chin follows a thrust and a sideways move of the mandible, and the lower
+// lip slides along the upper one instead of dragging it.
+void check_jaw_moves(const HeadModel& head, const ExpressionBake& b, const Eigen::Matrix3d& axes) {
+    REQUIRE(b.lips_closed.baked());
+    REQUIRE(b.jaw_forward.baked());
+    REQUIRE(b.jaw_left.baked());
+    REQUIRE(b.jaw_right.baked());
+    FieldRecipe open_closed, open;
+    open.jaw_deg = open_closed.jaw_deg = b.facs.find(26)->jaw_deg;
+    open_closed.lips_closed_jaw_deg = b.facs.find(8)->lips_closed_jaw_deg;
+    const double gap_open = lip_gap_mm(head, b.field(open)), gap_closed = lip_gap_mm(head, b.field(open_closed));
+    const Eigen::Vector3d chin_open = test::in_frame(axes, test::motion_at(head, b.field(open), "pogonion"));
+    const Eigen::Vector3d chin_closed = test::in_frame(axes, test::motion_at(head, b.field(open_closed), "pogonion"));
+    std::printf("  AU26 lip gap %.1f mm, AU26+AU08 %.2f mm; chin drops %.1f / %.1f mm\n", gap_open, gap_closed,
+                -chin_open.y(), -chin_closed.y());
+    CHECK(gap_closed < 1.0);
+    CHECK(-chin_closed.y() > 0.5 * -chin_open.y());  // the jaw still drops behind the closed lips
+    const Eigen::Vector3d pg = head.landmarks.at("pogonion");
+    struct Move {
+        const JawMoveField* field;
+        MandibleMove motion;
+        int axis;
+        double sign;
+    };
+    for (const Move& m : {Move{&b.jaw_forward, jaw_protrusion(b.jaw_axis, b.jaw_forward.reference), 2, 1.0},
+                          Move{&b.jaw_left, jaw_laterotrusion(b.jaw_axis, b.jaw_left.reference), 0, 1.0},
+                          Move{&b.jaw_right, jaw_laterotrusion(b.jaw_axis, -b.jaw_right.reference), 0, -1.0}}) {
+        CAPTURE(m.field->name);
+        const double bone = m.sign * test::in_frame(axes, m.motion.apply(pg) - pg)(m.axis);
+        const Eigen::Vector3d chin = test::in_frame(axes, test::motion_at(head, m.field->field, "pogonion"));
+        const Eigen::Vector3d upper = test::motion_at(head, m.field->field, "lip_upper");
+        const Eigen::Vector3d lower = test::motion_at(head, m.field->field, "lip_lower");
+        std::printf("  %s: bone at the chin %.1f mm, chin %.1f mm along it; lower lip %.1f mm, upper lip %.1f mm\n",
+                    m.field->name.c_str(), bone, m.sign * chin(m.axis), lower.norm(), upper.norm());
+        // The bone at the chin moves as far as at the incisal point, more or less
+        // as the chin lies in front of or behind it (james's chin: 0.74 of it);
+        // the chin's skin follows it (70-80 % on the three heads: the skin
+        // around, on the skull, holds it back as in AU 26's 77-87 %).
+        CHECK(bone > 0.6 * m.field->reference);
+        CHECK(m.sign * chin(m.axis) > 0.6 * bone);
+        CHECK(upper.norm() < 0.4 * lower.norm());
+    }
+}
+
 ExpressionBake bake_and_check(const HeadModel& head, double min_corner_mm, double max_corner_mm,
                               double min_chin_follow = 0.8, double max_lid_travel_mm = 0) {
     const auto t0 = std::chrono::steady_clock::now();
@@ -116,6 +162,7 @@ ExpressionBake bake_and_check(const HeadModel& head, double min_corner_mm, doubl
     const Eigen::Matrix3d axes = make_template_frame(head.landmarks, head.source).axes;
     test::check_emotion_directions(head, b, axes, min_corner_mm, max_corner_mm);
     check_measured_motion(head, b, min_chin_follow, max_lid_travel_mm);
+    check_jaw_moves(head, b, axes);
     return b;
 }
 

@@ -38,16 +38,29 @@ const ExpressionBake& baked() {
 
 double max_abs(const Eigen::MatrixXd& m) { return m.cwiseAbs().maxCoeff(); }
 
+// The jaw's unit fields besides the opening that this bake has.
+std::vector<const JawMoveField*> jaw_moves(const ExpressionBake& b) {
+    std::vector<const JawMoveField*> moves;
+    for (const JawMoveField* f : {&b.jaw_forward, &b.jaw_left, &b.jaw_right, &b.lips_closed})
+        if (f->baked()) moves.push_back(f);
+    return moves;
+}
+
 }  // namespace
 
 TEST_CASE("bake: one block of unit fields with small residuals") {
     const ExpressionBake& b = baked();
     CHECK(b.muscle_fields.size() == b.muscles.size());
     CHECK(b.has_jaw);
-    CHECK(b.residuals.size() == b.muscles.size() + 1);
+    // the synthetic head has no mouth cut: no lips to close (AU 8); the jaw's
+    // thrust and both sideways moves are solved
+    CHECK(!b.lips_closed.baked());
+    CHECK(jaw_moves(b).size() == 3);
+    CHECK(b.residuals.size() == b.muscles.size() + 1 + 3);
     for (double r : b.residuals) CHECK(r < 1e-8);
     CHECK(b.emotion_names.size() == 6);
-    CHECK(b.au_names.size() == b.facs.action_units.size());
+    // every unit but the sideways AU 30 (a side is its direction) and AU 8
+    CHECK(b.au_names.size() == b.facs.action_units.size() - 2);
     for (const Eigen::MatrixXd& f : b.muscle_fields) CHECK(max_abs(f) > 0.05);
 }
 
@@ -89,12 +102,14 @@ TEST_CASE("bake: superposition is exact") {
 TEST_CASE("bake: rigid nodes do not move (rigid mandible nodes follow the jaw exactly)") {
     const ExpressionBake& b = baked();
     const JawMotion jaw = jaw_motion(head(), b.jaw_axis, b.jaw_axis.reference_deg);
-    auto check = [&](const Eigen::MatrixXd& f, double jaw_share) {
+    const JawMotion thrust = jaw_motion(head(), jaw_protrusion(b.jaw_axis, b.jaw_forward.reference));
+    auto check = [&](const Eigen::MatrixXd& f, double jaw_share, double thrust_share = 0) {
         double worst = 0;
         int mandible = 0;
         for (int i = 0; i < f.rows(); ++i) {
             if (!head().rigid[size_t(i)]) continue;
-            const Eigen::RowVector3d expect = jaw_share * jaw.node_displacement.row(i);
+            const Eigen::RowVector3d expect =
+                jaw_share * jaw.node_displacement.row(i) + thrust_share * thrust.node_displacement.row(i);
             worst = std::max(worst, (f.row(i) - expect).cwiseAbs().maxCoeff());
             mandible += head().bone(i) == 2;
         }
@@ -106,8 +121,19 @@ TEST_CASE("bake: rigid nodes do not move (rigid mandible nodes follow the jaw ex
     for (size_t e = 0; e < b.emotion_fields.size(); ++e)
         check(b.emotion_fields[e], b.emotion_recipes[e].jaw_deg / b.jaw_axis.reference_deg);
     for (size_t a = 0; a < b.au_fields.size(); ++a)
-        check(b.au_fields[a], b.au_recipes[a].jaw_deg / b.jaw_axis.reference_deg);
+        check(b.au_fields[a], b.au_recipes[a].jaw_deg / b.jaw_axis.reference_deg,
+              b.au_recipes[a].jaw_forward_mm / b.jaw_forward.reference);
     check(b.jaw_field, 1.0);
+    check(b.jaw_forward.field, 0.0, 1.0);
+    // the sideways moves turn the rigid mandible nodes about the working condyle exactly
+    for (const JawMoveField* f : {&b.jaw_left, &b.jaw_right}) {
+        const JawMotion m =
+            jaw_motion(head(), jaw_laterotrusion(b.jaw_axis, (f == &b.jaw_left ? 1 : -1) * f->reference));
+        double worst = 0;
+        for (int i = 0; i < f->field.rows(); ++i)
+            if (head().rigid[size_t(i)]) worst = std::max(worst, (f->field.row(i) - m.node_displacement.row(i)).norm());
+        CHECK(worst < 1e-12);
+    }
 }
 
 TEST_CASE("bake: a symmetric head gives mirror-symmetric emotion fields") {
@@ -179,7 +205,7 @@ TEST_CASE("bake: the asset holds the fields and the metadata to rebuild emotions
         CHECK(f.values.rows() == a.V.rows());
     }
     CHECK(counts[MIMIK_FIELD_EMOTION] == 6);
-    CHECK(counts[MIMIK_FIELD_MUSCLE] == b.muscles.size() + 1);
+    CHECK(counts[MIMIK_FIELD_MUSCLE] == b.muscles.size() + 1 + jaw_moves(b).size());
     CHECK(counts[MIMIK_FIELD_ACTION_UNIT] == b.au_names.size());
     CHECK(counts[MIMIK_FIELD_MUSCLE_FORCE] == b.muscles.size());
     // Nodal values of the C1 evaluation equal the FEM's nodal displacements.
@@ -191,6 +217,12 @@ TEST_CASE("bake: the asset holds the fields and the metadata to rebuild emotions
     CHECK(meta["muscles"].size() == b.muscles.size());
     CHECK(meta["muscles"][0].contains("origin"));
     CHECK(meta["muscles"][0].contains("width_mm"));
+    // The jaw's other movements: their fields and references, as stored.
+    REQUIRE(meta["jaw"]["moves"].size() == jaw_moves(b).size());
+    for (size_t k = 0; k < jaw_moves(b).size(); ++k) {
+        CHECK(meta["jaw"]["moves"][k]["field"] == jaw_moves(b)[k]->name);
+        CHECK(meta["jaw"]["moves"][k]["reference"].get<double>() == jaw_moves(b)[k]->reference);
+    }
     const nlohmann::json* happy = nullptr;
     for (const auto& e : meta["emotions"])
         if (e["name"] == "happiness") happy = &e;
@@ -209,7 +241,7 @@ TEST_CASE("bake: the asset holds the fields and the metadata to rebuild emotions
     REQUIRE(mimik_load_memory(bytes.data(), bytes.size(), nullptr, &avatar) == MIMIK_SUCCESS);
     CHECK(mimik_node_count(avatar) == uint32_t(a.V.rows()));
     CHECK(mimik_emotion_count(avatar) == 6);
-    CHECK(mimik_field_count(avatar, MIMIK_FIELD_MUSCLE) == uint32_t(b.muscles.size() + 1));
+    CHECK(mimik_field_count(avatar, MIMIK_FIELD_MUSCLE) == uint32_t(b.muscles.size() + 1 + jaw_moves(b).size()));
     mimik_free(avatar);
 
     // Refined output: 4x the triangles, evaluated on the C1 surface.

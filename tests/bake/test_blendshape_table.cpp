@@ -167,6 +167,22 @@ TEST_CASE("blendshapes: a lateral unit takes its side's muscles and half the mid
         CHECK(recipe_of(R"({"26": 1})").recipe.jaw_deg == doctest::Approx(b.facs.find(26)->jaw_deg));
         CHECK(recipe_of(R"({"L26": 1})").recipe.jaw_deg == doctest::Approx(0.5 * b.facs.find(26)->jaw_deg));
     }
+    // The sideways jaw: the side is the direction, at full excursion; a thrust
+    // follows the lateral rule.
+    const double lateral = b.facs.find(30)->jaw_lateral_mm;
+    CHECK(recipe_of(R"({"L30": 1})").recipe.jaw_lateral_mm == doctest::Approx(lateral));
+    CHECK(recipe_of(R"({"R30": 0.5})").recipe.jaw_lateral_mm == doctest::Approx(-0.5 * lateral));
+    CHECK(recipe_of(R"({"L29": 1})").recipe.jaw_forward_mm == doctest::Approx(0.5 * b.facs.find(29)->jaw_forward_mm));
+    const FieldRecipe left = recipe_of(R"({"L30": 1})").recipe, right = recipe_of(R"({"R30": 1})").recipe;
+    CHECK((b.field(left) - b.jaw_left.field).cwiseAbs().maxCoeff() == 0.0);
+    CHECK((b.field(right) - b.jaw_right.field).cwiseAbs().maxCoeff() == 0.0);
+    // "30" without a side is skipped, naming what it lacks.
+    Warnings w;
+    const BlendshapeRecipes sideways =
+        blendshape_recipes(load_blendshapes(write_temp("sideways.json", table_with(R"({"30": 1})"))), b, w);
+    CHECK(sideways.shapes.empty());
+    REQUIRE(w.lines.size() == 1);
+    CHECK(w.lines[0].find("AU30 with a side") != std::string::npos);
 }
 
 TEST_CASE("blendshapes: a shape whose unit the FACS table lacks is skipped with a warning naming it") {
@@ -190,7 +206,10 @@ TEST_CASE("blendshapes: a shape whose unit the FACS table lacks is skipped with 
     for (const std::string& s : shipped.skipped) {
         const size_t at = s.find("AU");
         REQUIRE(at != std::string::npos);
-        CHECK(b.facs.find(std::stoi(s.substr(at + 2))) == nullptr);
+        const ActionUnit* au = b.facs.find(std::stoi(s.substr(at + 2)));
+        // missing from the table, or AU 8 on a head without a mouth cut (this one)
+        CHECK((au == nullptr || (au->lips_closed_jaw_deg > 0 && !b.lips_closed.baked() &&
+                                 s.find("closing of the lips") != std::string::npos)));
     }
     std::printf("shipped blendshapes on the shipped FACS table: %zu baked, %zu skipped\n", shipped.shapes.size(),
                 shipped.skipped.size());

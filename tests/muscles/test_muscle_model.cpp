@@ -227,6 +227,13 @@ TEST_CASE("the shipped template, FACS table and emotions load and agree") {
     CHECK(facs.find(27)->jaw_deg == doctest::Approx(33.0));  // Ferrario et al. 2005: 34 / 32 degrees
     CHECK(facs.find(45)->lids == 1.0);                        // the blink closes the lids
     CHECK(facs.find(43)->lids == 1.0);
+    // The jaw's thrust and sideways excursion (Woelfel et al. 2014, 316 young
+    // adults: protrusion 8.0 mm, lateral excursions 9.2 / 9.4 mm), and AU 8
+    // closing the lips against AU 26's opening.
+    CHECK(facs.find(29)->jaw_forward_mm == 8.0);
+    CHECK(facs.find(30)->jaw_lateral_mm == doctest::Approx((9.2 + 9.4) / 2));
+    CHECK(facs.find(30)->sideways());
+    CHECK(facs.find(8)->lips_closed_jaw_deg == facs.find(26)->jaw_deg);
 
     const EmotionSet e = default_emotions(facs);
     for (const char* name : {"surprise", "fear", "disgust", "anger", "happiness", "sadness"})
@@ -260,6 +267,18 @@ TEST_CASE("recipes: parsing and errors") {
     CHECK(error_of([&] { parse_facs_recipe("1+12Q", facs, "f.json", "r"); }).find("12Q") != std::string::npos);
     CHECK(error_of([&] { parse_facs_recipe("1++2", facs, "f.json", "r"); }).find("malformed") != std::string::npos);
     CHECK(error_of([&] { parse_facs_recipe("12+12", facs, "f.json", "r"); }).find("twice") != std::string::npos);
+    // A sideways jaw unit needs a side, which a recipe of both sides has not.
+    const std::string sideways = error_of([&] { parse_facs_recipe("26+30", facs, "f.json", "emotions[2].recipe"); });
+    CHECK(sideways.find("emotions[2].recipe") != std::string::npos);
+    CHECK(sideways.find("needs a side") != std::string::npos);
+    // A sideways unit moves the jaw only.
+    const std::string bad = temp_file("sideways.json", R"({"format": "mimik-facs", "version": 1,
+        "intensities": {"A": 0.1, "B": 0.3, "C": 0.5, "D": 0.8, "E": 1},
+        "action_units": [{"au": 30, "name": "jaw sideways", "muscles": {"risorius": 1}, "jaw_lateral_mm": 9}]})");
+    const std::string msg = error_of([&] { load_facs(bad, t); });
+    CHECK(msg.find("action_units[0].jaw_lateral_mm") != std::string::npos);
+    CHECK(msg.find("jaw only") != std::string::npos);
+    std::remove(bad.c_str());
 }
 
 TEST_CASE("emotions with explicit muscle activations (as mimik-editor saves them)") {
@@ -270,7 +289,8 @@ TEST_CASE("emotions with explicit muscle activations (as mimik-editor saves them
     const std::string p = temp_file("edited.json",
         R"({"format": "mimik-emotions", "version": 1, "emotions": [
              {"name": "smirk", "muscles": {"zygomaticus_major_l": 0.8, "buccinator_l": 0.25}, "jaw": true, "jaw_deg": 3},
-             {"name": "typo", "recipe": "12", "muscles": {"zygomaticus_mayor_l": 1}}]})");
+             {"name": "typo", "recipe": "12", "muscles": {"zygomaticus_mayor_l": 1}},
+             {"name": "wry", "muscles": {"lid_l": 0.5, "jaw_left": 0.5, "jaw_forward": 1, "lips_closed": 0.25}}]})");
     const EmotionSet e = load_emotions(p, facs);
     const Activation a = emotion_activation(e.emotions[0], facs, names);
     CHECK(a.muscles(t.find("zygomaticus_major_l")) == 0.8);
@@ -281,6 +301,15 @@ TEST_CASE("emotions with explicit muscle activations (as mimik-editor saves them
     CHECK(msg.find(p) != std::string::npos);
     CHECK(msg.find("emotions[1]") != std::string::npos);
     CHECK(msg.find("zygomaticus_mayor_l") != std::string::npos);
+    // The editor's other stored fields: the lid closing and the jaw's other
+    // movements, as fractions of the fields as baked (their references).
+    const Activation w = emotion_activation(e.emotions[2], facs, names);
+    CHECK(w.lid_l == 0.5);
+    CHECK(w.lid_r == 0.0);
+    CHECK(w.jaw_lateral_mm == doctest::Approx(0.5 * facs.find(30)->jaw_lateral_mm));
+    CHECK(w.jaw_forward_mm == doctest::Approx(facs.find(29)->jaw_forward_mm));
+    CHECK(w.lips_closed_jaw_deg == doctest::Approx(0.25 * facs.find(8)->lips_closed_jaw_deg));
+    CHECK(w.muscles.cwiseAbs().maxCoeff() == 0.0);
     std::remove(p.c_str());
 }
 

@@ -246,3 +246,43 @@ TEST_CASE("placement: the jaw rotates the mandible's tissue columns about the co
     const int brow = test::nearest_node(head(), head().landmarks.at("brow_inner_l"));
     CHECK(m.node_displacement.row(brow).norm() == 0.0);
 }
+
+TEST_CASE("placement: the jaw's thrust and sideways moves are rigid motions of the mandible") {
+    const MuscleTemplate t = default_muscle_template();
+    JawAxis axis = place_jaw(head(), t);
+    // Protrusion: every mandible node and column carried forward by the same mm.
+    // (the synthetic head faces +z with its condyles level: forward is +z)
+    CHECK(axis.forward().isApprox(Eigen::Vector3d::UnitZ(), 1e-12));
+    const JawMotion thrust = jaw_motion(head(), jaw_protrusion(axis, 8.0));
+    for (int v : thrust.mandible_nodes) CHECK((thrust.node_displacement.row(v) - Eigen::RowVector3d(0, 0, 8)).norm() < 1e-12);
+    // Laterotrusion toward the subject's left turns about the vertical through the
+    // left (working) condyle: that condyle stays, the incisal point moves 9 mm
+    // toward +x (its sideways motion is the angle times its distance in front of
+    // the condyle), distances between mandible points are kept.
+    axis.incisal_point = lower_incisal_point(head(), axis, 88.0);
+    REQUIRE(axis.incisal_point.allFinite());
+    const Eigen::Vector3d mouth = 0.5 * (head().landmarks.at("lip_upper") + head().landmarks.at("lip_lower"));
+    const Eigen::Vector3d d = axis.direction();
+    auto off_axis = [&](const Eigen::Vector3d& p) {
+        const Eigen::Vector3d r = p - axis.centre();
+        return Eigen::Vector3d(r - r.dot(d) * d);
+    };
+    CHECK(off_axis(axis.incisal_point).norm() == doctest::Approx(88.0));
+    CHECK(off_axis(axis.incisal_point).normalized().dot(off_axis(mouth).normalized()) == doctest::Approx(1.0));
+    for (const double mm : {9.0, -9.0}) {
+        const MandibleMove left = jaw_laterotrusion(axis, mm);
+        const Eigen::Vector3d working = mm > 0 ? axis.condyle_l : axis.condyle_r;
+        CHECK((left.apply(working) - working).norm() < 1e-12);
+        const Eigen::Vector3d i = axis.incisal_point, moved = left.apply(i);
+        CHECK((moved - i).dot(axis.direction()) == doctest::Approx(mm).epsilon(1e-12));
+        CHECK((moved - working).norm() == doctest::Approx((i - working).norm()).epsilon(1e-12));
+        CHECK((moved - i).x() * mm > 0);
+        CHECK((moved - i).y() == doctest::Approx(0.0));
+        const Eigen::Vector3d a = head().landmarks.at("pogonion"), b = axis.condyle_r;
+        CHECK((left.apply(a) - left.apply(b)).norm() == doctest::Approx((a - b).norm()));
+    }
+    // The opening as a move is the rotation it always was, bit for bit.
+    const JawMotion open = jaw_motion(head(), axis, 10.0), as_move = jaw_motion(head(), jaw_opening(axis, 10.0));
+    CHECK(open.node_displacement == as_move.node_displacement);
+    CHECK(open.anchor_displacement == as_move.anchor_displacement);
+}
