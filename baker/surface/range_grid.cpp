@@ -31,6 +31,50 @@ bool skin_ray(const RangeImage& range, const std::vector<uint8_t>& left_out, int
     return std::isfinite(s) && s > 0 && !left_out[size_t(row) * range.cols + col];
 }
 
+int trim_neck_border(const RangeImage& range, std::vector<uint8_t>& left_out) {
+    if (!range.landmarks.count("chin") || range.rows < 2 || range.cols < 2) return 0;
+    const int R = range.rows, C = range.cols;
+    const int chin = std::min(R - 1, int(std::floor((range.landmarks.at("chin").y() - range.y0) / range.dy)));
+    if (chin <= 0) return 0;
+    const bool wrap = covers_full_circle(range);
+    // Each column's lowest skin ray, where it lies below the chin.
+    std::vector<int> bottom(size_t(C), -1);
+    for (int c = 0; c < C; ++c)
+        for (int r = 0; r < chin; ++r)
+            if (skin_ray(range, left_out, r, c)) {
+                bottom[size_t(c)] = r;
+                break;
+            }
+    // A neck whole all round (a full circle with skin below the chin in every
+    // column) is cut level, at the lowest row where the tube is complete.
+    // Otherwise the least raise of the border that steps by at most one row from
+    // column to column: e(c) = max over c' of bottom(c') - |c - c'| (two
+    // sweeps). Never above the chin.
+    std::vector<int> e(bottom);
+    if (wrap && std::find(bottom.begin(), bottom.end(), -1) == bottom.end())
+        std::fill(e.begin(), e.end(), *std::max_element(bottom.begin(), bottom.end()));
+    auto relax = [&](int c, int from) {
+        if (e[size_t(from)] >= 0) e[size_t(c)] = std::max(e[size_t(c)], e[size_t(from)] - 1);
+    };
+    for (int pass = 0; pass < (wrap ? 2 : 1); ++pass) {
+        for (int c = 1; c < C; ++c) relax(c, c - 1);
+        if (wrap) relax(0, C - 1);
+        for (int c = C - 2; c >= 0; --c) relax(c, c + 1);
+        if (wrap) relax(C - 1, 0);
+    }
+    int trimmed = 0;
+    for (int c = 0; c < C; ++c) {
+        if (bottom[size_t(c)] < 0) continue;  // no skin below the chin: nothing to trim
+        const int top = std::min(e[size_t(c)], chin);
+        for (int r = bottom[size_t(c)]; r < top; ++r)
+            if (skin_ray(range, left_out, r, c)) {
+                left_out[size_t(r) * C + c] = 1;
+                ++trimmed;
+            }
+    }
+    return trimmed;
+}
+
 FaceGrid face_grid(const RangeImage& range, const RegularMeshOptions& options) {
     if (!(options.theta_max_deg > options.theta_min_deg))
         fail_input("head model options", "theta_min_deg/theta_max_deg", "empty angular range",
@@ -71,6 +115,7 @@ FaceGrid face_grid(const RangeImage& range, const RegularMeshOptions& options) {
                 if (r > o.lower[k] && r < o.upper[k]) g.left_out[size_t(r) * range.cols + col] = 1;
         }
     }
+    g.neck_trimmed = trim_neck_border(range, g.left_out);
     auto valid = [&](int r, int j) { return skin_ray(range, g.left_out, r, sel[size_t(j)].first); };
     // A cell (r, j) spans rows r, r+1 and selected columns j, j+1 (adjacent angles).
     g.cell.assign(size_t(R - 1) * (J - 1), 0);

@@ -22,6 +22,7 @@ struct FaceGrid {
     std::vector<uint8_t> left_out;           // rows * cols: 1 for rays inside an opening (not skin)
     std::vector<uint8_t> cell;               // (rows - 1) x (J - 1), row-major: 1 for a kept cell
     int kept = 0;                            // cells kept
+    int neck_trimmed = 0;                    // skin rays below the chin left out (trim_neck_border)
     int rows = 0;
     int J() const { return int(sel.size()); }
     bool has(int r, int j) const { return r >= 0 && j >= 0 && r + 1 < rows && j + 1 < J() && cell[size_t(r) * (J() - 1) + j]; }
@@ -29,6 +30,19 @@ struct FaceGrid {
 
 // Ray (row, column) is skin: a finite radius > 0 outside every opening.
 bool skin_ray(const RangeImage& range, const std::vector<uint8_t>& left_out, int row, int col);
+
+// The neck's border made as regular as the ray grid allows: where a column's
+// skin ends below the chin landmark, rays are left out (left_out) up to
+//  - one level row all round when the neck is whole (a full circle, skin below
+//    the chin in every column): the lowest row where the tube is complete;
+//  - else the least border that steps by at most one row between neighbouring
+//    columns (the upper envelope max over c' of bottom(c') - |c - c'| of the
+//    columns' lowest skin rays);
+// never above the chin. A head whose neck ends raggedly (a cut mesh met by
+// grazing rays, clothing) then ends in a clean ring or a border whose
+// triangles each span one row step, not in teeth several rows long. Returns
+// the rays left out; none without a chin landmark.
+int trim_neck_border(const RangeImage& range, std::vector<uint8_t>& left_out);
 
 // The face part's cells exactly as regular_mesh triangulates them: columns in
 // [theta_min, theta_max] (or all of them, see RegularMeshOptions), cells with

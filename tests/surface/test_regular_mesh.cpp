@@ -1,11 +1,15 @@
 #include "core/error.hpp"
 #include "surface/mesh_geometry.hpp"
+#include "surface/range_grid.hpp"
 #include "surface/regular_mesh.hpp"
 #include "synthetic_range_image.hpp"
 
 #include <doctest/doctest.h>
 
 #include <Eigen/Geometry>
+
+#include <limits>
+#include <vector>
 
 using namespace mimik;
 
@@ -115,5 +119,67 @@ TEST_SUITE("regular_mesh") {
         RangeImage empty = test::sphere_in_sphere();
         empty.skin_radius.setConstant(std::numeric_limits<double>::quiet_NaN());
         CHECK_THROWS_AS(regular_mesh(empty, {}), Error);
+    }
+}
+
+TEST_SUITE("neck border") {
+    // Ragged lower ends below a chin landmark: column c's skin starts at row
+    // bottom(c) (rows below are NaN).
+    RangeImage ragged(bool full_circle, const std::vector<int>& bottom_of) {
+        test::SphereSpec s;
+        s.full_circle = full_circle;
+        RangeImage r = test::sphere_in_sphere(s);
+        r.landmarks["chin"] = Eigen::Vector3d(0, r.y0 + 20 * r.dy, 80);  // row 20
+        for (int c = 0; c < r.cols; ++c)
+            for (int row = 0; row < bottom_of[size_t(c) % bottom_of.size()]; ++row)
+                r.skin_radius(row, c) = std::numeric_limits<double>::quiet_NaN();
+        return r;
+    }
+    int lowest_kept(const RangeImage& r, const std::vector<uint8_t>& out, int c) {
+        for (int row = 0; row < r.rows; ++row)
+            if (skin_ray(r, out, row, c)) return row;
+        return -1;
+    }
+
+    TEST_CASE("a neck whole all round is cut level at the lowest row where the tube is complete") {
+        const std::vector<int> teeth = {2, 5, 3, 6, 1, 4};  // 180 columns, every one with skin below the chin
+        const RangeImage r = ragged(true, teeth);
+        std::vector<uint8_t> out(size_t(r.rows) * r.cols, 0);
+        const int trimmed = trim_neck_border(r, out);
+        int expect = 0;
+        for (int c = 0; c < r.cols; ++c) {
+            CHECK(lowest_kept(r, out, c) == 6);
+            expect += 6 - teeth[size_t(c) % teeth.size()];
+        }
+        CHECK(trimmed == expect);
+        // the face grid leaves the same rays out
+        CHECK(face_grid(r, {}).neck_trimmed == expect);
+    }
+
+    TEST_CASE("an open neck's border is raised only to step by one row per column") {
+        // A V notch 6 rows deep in an otherwise level border at row 8.
+        std::vector<int> bottom(111, 8);
+        bottom[50] = 2;
+        bottom[51] = 4;
+        bottom[52] = 7;
+        const RangeImage r = ragged(false, bottom);
+        std::vector<uint8_t> out(size_t(r.rows) * r.cols, 0);
+        trim_neck_border(r, out);
+        // the notch's columns rise to one row below their neighbours at most:
+        // 2 -> 7 (next to 8), 4 -> 6 (two columns from an 8), 7 stays
+        std::vector<int> expect = bottom;
+        expect[50] = 7;
+        expect[51] = 6;
+        for (int c = 0; c < r.cols; ++c) {
+            CAPTURE(c);
+            CHECK(lowest_kept(r, out, c) == expect[size_t(c)]);
+        }
+        // Never above the chin, and nothing without a chin landmark.
+        RangeImage high = ragged(false, std::vector<int>(111, 30));
+        std::vector<uint8_t> none(size_t(high.rows) * high.cols, 0);
+        CHECK(trim_neck_border(high, none) == 0);
+        RangeImage no_chin = ragged(true, {2, 5, 3});
+        no_chin.landmarks.clear();
+        CHECK(trim_neck_border(no_chin, none) == 0);
     }
 }
