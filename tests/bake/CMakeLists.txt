@@ -37,7 +37,7 @@ target_link_libraries(mimik-calibrate-forces PRIVATE mimik_bake mimik_calibratio
 target_compile_options(mimik-calibrate-forces PRIVATE ${MIMIK_CXX_WARNINGS})
 
 add_executable(test_bake_heads main.cpp test_bake_heads.cpp)
-target_link_libraries(test_bake_heads PRIVATE mimik_bake mimik_calibration_heads doctest::doctest)
+target_link_libraries(test_bake_heads PRIVATE mimik_bake mimik_calibration_heads mimik_write mimik doctest::doctest)
 target_include_directories(test_bake_heads PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(test_bake_heads PRIVATE MIMIK_SHARED_DATA_DIR="${MIMIK_SHARED_DATA_DIR}")
 target_compile_options(test_bake_heads PRIVATE ${MIMIK_CXX_WARNINGS})

@@ -6,10 +6,15 @@
 #include "bake/bake_expressions.hpp"
 #include "bake/calibrate_forces.hpp"
 #include "bake/eyelid_fields.hpp"
+#include "bake/blendshape_table.hpp"
 #include "bake/landmark_motion.hpp"
+#include "bake/to_asset.hpp"
 #include "bake/motion_report.hpp"
 #include "calibration_heads.hpp"
 #include "expression_checks.hpp"
+#include "mimik.h"
+#include "normal_checks.hpp"
+#include "write/mimik_writer.hpp"
 #include "muscles/template_frame.hpp"
 #include "tissue/build_head_model.hpp"
 
@@ -136,6 +141,48 @@ void check_jaw_moves(const HeadModel& head, const ExpressionBake& b, const Eigen
     }
 }
 
+// The written file's normals (issue 17): the stored rest normals are the
+// recomputed ones, a field's blended normal deltas exact at weight 1, and the
+// linear blend within a degree on average for mixes and a tracker frame (a
+// blink, a smile, a talking jaw by their ARKit names, the other shapes at the
+// noise a tracker reports), the way mimik-bench FILE measures them.
+void check_file_normals(const HeadModel& head, const ExpressionBake& b) {
+    AssetOptions ao;
+    ao.keep_muscle_fields = ao.keep_force_fields = false;
+    ao.blendshapes = blendshape_recipes(default_blendshapes(), b);
+    const std::vector<uint8_t> bytes = encode_mimik(to_asset(head, b, ao));
+    mimik_avatar* a = nullptr;
+    REQUIRE(mimik_load_memory(bytes.data(), bytes.size(), nullptr, &a) == MIMIK_SUCCESS);
+    const test::NormalAngles rest = test::rest_normal_error(a);
+    CHECK(rest.max < 0.01);
+    std::vector<mimik_term> mix;
+    double worst_one = 0;
+    for (uint32_t e = 0; e < mimik_emotion_count(a); ++e) {
+        worst_one = std::max(worst_one, test::blended_normal_error(a, {{MIMIK_FIELD_EMOTION, e, 1.0f}}).mean);
+        mix.push_back({MIMIK_FIELD_EMOTION, e, 1.0f / 6.0f});
+    }
+    const test::NormalAngles equal = test::blended_normal_error(a, mix);
+    std::vector<mimik_term> frame;
+    const uint32_t shapes = mimik_field_count(a, MIMIK_FIELD_BLENDSHAPE);
+    for (uint32_t k = 0; k < shapes; ++k) frame.push_back({MIMIK_FIELD_BLENDSHAPE, k, 0.02f});
+    const std::pair<const char*, float> clear[6] = {{"eyeBlinkLeft", 0.9f},    {"eyeBlinkRight", 0.85f},
+                                                    {"mouthSmileLeft", 0.45f}, {"mouthSmileRight", 0.4f},
+                                                    {"jawForward", 0.3f},      {"jawOpen", 0.35f}};
+    for (const auto& [name, w] : clear) {
+        uint32_t k = 0;
+        REQUIRE(mimik_find_field(a, MIMIK_FIELD_BLENDSHAPE, name, &k) == MIMIK_SUCCESS);
+        frame[k].weight = w;
+    }
+    const test::NormalAngles tracker = test::blended_normal_error(a, frame);
+    std::printf("  normals: rest max %.4f deg; each emotion at 1 mean <= %.4f deg; equal mix mean %.3f (max %.1f) deg; "
+                "tracker frame mean %.3f (max %.1f) deg\n",
+                rest.max, worst_one, equal.mean, equal.max, tracker.mean, tracker.max);
+    CHECK(worst_one < 0.01);
+    CHECK(equal.mean < 1.0);
+    CHECK(tracker.mean < 1.0);
+    mimik_free(a);
+}
+
 ExpressionBake bake_and_check(const HeadModel& head, double min_corner_mm, double max_corner_mm,
                               double min_chin_follow = 0.8, double max_lid_travel_mm = 0) {
     const auto t0 = std::chrono::steady_clock::now();
@@ -163,6 +210,7 @@ ExpressionBake bake_and_check(const HeadModel& head, double min_corner_mm, doubl
     test::check_emotion_directions(head, b, axes, min_corner_mm, max_corner_mm);
     check_measured_motion(head, b, min_chin_follow, max_lid_travel_mm);
     check_jaw_moves(head, b, axes);
+    check_file_normals(head, b);
     return b;
 }
 

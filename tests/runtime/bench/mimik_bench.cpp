@@ -570,8 +570,20 @@ int run_bytes(const Settings& s, const char* path, const std::vector<uint8_t>& b
     }
     const uint32_t nb_shapes = mimik_field_count(a, MIMIK_FIELD_BLENDSHAPE);
     if (nb_shapes > 0) {
-        // The tracker frame of the synthetic case, on the file's blendshapes.
-        const std::vector<float> w = tracker_frame(nb_shapes);
+        // The tracker frame of the synthetic case on the file's blendshapes: its
+        // noise by index, its six clear expressions by their ARKit names (a file
+        // stores only the shapes its FACS table can build, so an index names a
+        // different shape from file to file).
+        std::vector<float> w = tracker_frame(nb_shapes);
+        const char* clear_names[6] = {"eyeBlinkLeft",    "eyeBlinkRight", "mouthSmileLeft",
+                                      "mouthSmileRight", "jawForward",    "jawOpen"};
+        const uint32_t clear_index[6] = {0, 7, 23, 24, 14, 17};
+        const float clear_value[6] = {0.9f, 0.85f, 0.45f, 0.4f, 0.3f, 0.35f};
+        for (int c = 0; c < 6; ++c) w[clear_index[c] % nb_shapes] = 0.02f;  // noise where the index put them
+        for (int c = 0; c < 6; ++c) {
+            uint32_t k = 0;
+            if (mimik_find_field(a, MIMIK_FIELD_BLENDSHAPE, clear_names[c], &k) == MIMIK_SUCCESS) w[k] = clear_value[c];
+        }
         std::vector<mimik_term> frame, all_one;
         for (uint32_t k = 0; k < nb_shapes; ++k) {
             frame.push_back({MIMIK_FIELD_BLENDSHAPE, k, w[k]});
