@@ -93,9 +93,8 @@ void solve_tied_lips(const HeadModel& head, const BakeOptions& options, const st
     }
     if (sliding.tellp() > 0)
         progress.info("the lower lip slides over the upper one (kept free, not tied): " + sliding.str());
-    bool cut = false;
-    for (const SkinCut& c : head.cuts) cut = cut || (c.name == "mouth" && !c.pairs.empty());
-    if (b.lips_closed.baked() && !(cut && b.has_jaw)) {
+    const SkinCut* mouth = mouth_cut(head);
+    if (b.lips_closed.baked() && !(mouth && !mouth->pairs.empty() && b.has_jaw)) {
         progress.info(head.source + " has no mouth cut: no field closes its lips (" + b.lips_closed.name +
                       ", AU 8, is not baked)");
         b.lips_closed.reference = 0;

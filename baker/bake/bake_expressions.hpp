@@ -110,7 +110,7 @@ struct ExpressionBake {
 
     fem::SolveStats stats;
     std::vector<std::string> lips_pressed;  // unit fields solved with the lips tied (bake/lip_contact.hpp)
-    std::vector<double> residuals;  // per solved load: muscles in order, then the jaw
+    std::vector<double> residuals;  // per solved field: muscles in order, the jaw, the jaw's other movements, lips_closed, the lids
     // nonlinear skin: the Newton residual history of each field (same order), else empty
     std::vector<std::vector<double>> residual_histories;
     std::string skin = "linear";    // the skin model the fields were solved with

@@ -25,13 +25,13 @@ Eigen::MatrixXd triangle_side_points(const HeadModel& head) {
     return sum;
 }
 
+}  // namespace
+
 const SkinCut* mouth_cut(const HeadModel& head) {
     for (const SkinCut& c : head.cuts)
         if (c.name == "mouth") return &c;
     return nullptr;
 }
-
-}  // namespace
 
 double lip_crossing_mm(const HeadModel& head, const Eigen::MatrixXd& field) {
     const SkinCut* cut = mouth_cut(head);

@@ -17,6 +17,9 @@
 
 namespace mimik {
 
+// The head's mouth cut (the lips' contact line), or null.
+const SkinCut* mouth_cut(const HeadModel& head);
+
 // How far a displacement field pushes the upper lip through the lower one (mm):
 // the largest (d_lower - d_upper) . n over the mouth cut's pairs, n the rest
 // direction from the lower lip's side of the pair to the upper's (from their
