@@ -306,6 +306,7 @@ FieldRecipe recipe_of(const Activation& a) {
     r.gaze_r = a.gaze_r;
     r.lip_roll = a.lip_roll;
     r.puff_mm = a.puff_mm;
+    r.tongue_out_mm = a.tongue_out_mm;
     return r;
 }
 
@@ -437,6 +438,11 @@ ExpressionBake bake_expressions(const HeadModel& head, const BakeOptions& option
         progress.end(p.wall_nodes > 0 ? s.str() : std::string("no vestibule (mouth corners, subnasale, buccinators)"));
     }
 
+    if (mouth_cut(head) && any_unit(&ActionUnit::shows_tongue)) {
+        b.tongue_reference = b.facs.jaw_move_references().tongue_out_mm;
+        b.tongue_lift_mm = b.facs.jaw_move_references().tongue_lift_mm;
+    }
+
     for (const ActionUnit& au : b.facs.action_units) {
         // A sideways unit has no field of both sides (its side is the direction:
         // the blendshapes' L30 / R30).
@@ -446,6 +452,7 @@ ExpressionBake bake_expressions(const HeadModel& head, const BakeOptions& option
         // Nor the lips' roll without the lips' margins, nor the puff without its field.
         if (au.rolls_lips() && b.lip_roll_names.empty()) continue;
         if (au.puffs() && !b.puff.baked()) continue;
+        if (au.shows_tongue() && b.tongue_reference == 0) continue;  // no tongue without a mouth cut
         EmotionTerm full;
         full.au = au.number;
         full.intensity = 1.0;

@@ -16,6 +16,8 @@
 // g_e,k from AU 61-64 (the lids following the gaze); U_roll,k moves a lip
 // margin's middle by 1 mm (k: upper y, z, lower y, z), r_k from AU 28;
 // U_puff is the air's pressure in the closed mouth (AU 34, bake/cheek_puff.hpp).
+// The tongue's show (AU 19) moves no skin: the asset adds it to the tongue's
+// vertices (tongue_reference, bake/inner_surfaces.hpp tongue_out).
 // The jaw's other movements add their unit fields the same way, each solved
 // at its reference (the largest of the FACS table's units that use it) and
 // scaled by recipe / reference: U_forward (protrusion, AU 29), U_left and
@@ -73,6 +75,7 @@ struct FieldRecipe {
     std::array<double, 4> gaze_l{}, gaze_r{};  // lid margins' gaze motion of each eye (ActionUnit::gaze_mm)
     std::array<double, 4> lip_roll{};  // lip margins' roll (ActionUnit::lip_roll_mm)
     double puff_mm = 0;                // the puff's largest motion (ActionUnit::puff_mm)
+    double tongue_out_mm = 0;          // the tongue's show (ActionUnit::tongue_out_mm): inner surfaces only
 };
 
 // A unit field solved at a reference amount: one of the jaw's rigid movements
@@ -134,6 +137,14 @@ struct ExpressionBake {
     // The puff (AU 34, bake/cheek_puff.hpp): air in the closed mouth, solved at
     // the FACS table's largest puff_mm; a recipe takes puff_mm / reference of it.
     JawMoveField puff;
+
+    // The tongue's show (AU 19): the FACS table's largest tongue_out_mm where the
+    // head has a mouth cut (the tongue behind it, bake/inner_surfaces.hpp), else 0
+    // and no unit shows the tongue. The skin does not move: the asset moves the
+    // tongue's vertices by tongue_out_mm / tongue_reference of its unit field
+    // (MUSCLE field "tongue").
+    double tongue_reference = 0;
+    double tongue_lift_mm = 0;  // its dorsum over the lower incisors (FacsTable::JawMoveReferences)
 
     std::vector<std::string> au_names;         // "AU01", ...
     std::vector<FieldRecipe> au_recipes;       // at full intensity

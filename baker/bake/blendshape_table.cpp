@@ -124,7 +124,7 @@ BlendshapeRecipes blendshape_recipes(const BlendshapeTable& table, const Express
                 missing.push_back(action_unit_code(u.au) + "'s closing of the lips, which this bake has no field for");
                 continue;
             }
-            if (au->gazes()) {
+            if (au->gazes() && au->muscles.empty()) {  // a unit of the margins alone (AU 61-64)
                 auto has_eye = [&](char eye) {
                     return std::find(bake.gaze_names.begin(), bake.gaze_names.end(), gaze_field_name(eye, 0)) !=
                            bake.gaze_names.end();
@@ -136,7 +136,7 @@ BlendshapeRecipes blendshape_recipes(const BlendshapeTable& table, const Express
                 }
             }
             if (u.lip && (!au->rolls_lips() || jaw_moves || au->lids != 0 || au->gazes() || au->puffs() ||
-                          !au->muscles.empty())) {
+                          au->shows_tongue() || !au->muscles.empty())) {
                 missing.push_back(action_unit_code(u.au) + " for one lip (" + u.code +
                                   "): the T / B prefix is for a unit whose one motion is the lips' roll");
                 continue;
@@ -144,6 +144,10 @@ BlendshapeRecipes blendshape_recipes(const BlendshapeTable& table, const Express
             if (au->puffs() && !bake.puff.baked()) {
                 missing.push_back(action_unit_code(u.au) +
                                   "'s puff, which this head has no vestibule (mouth cut, corners, subnasale) for");
+                continue;
+            }
+            if (au->shows_tongue() && bake.tongue_reference == 0) {
+                missing.push_back(action_unit_code(u.au) + "'s tongue, which this head has no mouth cut (mouth) for");
                 continue;
             }
             if (au->rolls_lips() && bake.lip_roll_names.empty()) {
@@ -163,6 +167,7 @@ BlendshapeRecipes blendshape_recipes(const BlendshapeTable& table, const Express
             r.recipe.jaw_forward_mm += u.intensity * half * au->jaw_forward_mm;
             r.recipe.lips_closed_jaw_deg += u.intensity * half * au->lips_closed_jaw_deg;
             r.recipe.puff_mm += u.intensity * half * au->puff_mm;  // one air pressure: half for a side
+            r.recipe.tongue_out_mm += u.intensity * half * au->tongue_out_mm;  // one tongue, on the mid-line
             // a sideways unit's side is its direction, at full excursion
             r.recipe.jaw_lateral_mm += u.intensity * (u.side == 'L' ? 1.0 : -1.0) * au->jaw_lateral_mm;
             if (u.side != 'R') r.recipe.lid_l += u.intensity * au->lids;

@@ -53,6 +53,11 @@ FacialMotionData load_facial_motion(const std::string& path) {
     d.au26_deg = jaw["au26_deg"]["value"].number(0.5, 45.0);
     d.au27_deg = jaw["au27_deg"]["value"].number(d.au26_deg, 60.0);
     d.incisal_radius_mm = jaw["incisal_radius_mm"]["value"].number(20.0, 200.0);
+    d.au26_opening_mm = jaw["au26_opening_mm"]["value"].number(1.0, 80.0);
+    const JsonFile::Node tongue = root["tongue"];
+    d.tongue_out_mm = tongue["protrusion_stretch"]["value"].number(0.0, 1.0) *
+                      tongue["measured_length_mm"]["value"].number(1.0, 120.0);
+    d.tongue_lift_mm = 0.5 * d.au26_opening_mm;
     d.specific_tension_kpa = root["muscles"]["specific_tension_kpa"]["value"].number(1.0, 2000.0);
     const JsonFile::Node forces = root["muscles"]["sphincter_forces"];
     if (!forces.is_array()) forces.fail("must be an array of {group, mean_n | range_n, study}");

@@ -26,6 +26,11 @@ struct FacialMotionData {
     std::vector<MotionMeasurement> displacements;
     double au26_deg = 0, au27_deg = 0;       // jaw angles of AU 26 / 27 at full intensity
     double incisal_radius_mm = 0;           // the lower incisal point's distance from the condylar axis
+    double au26_opening_mm = 0;             // AU 26's incisal opening
+    // The tongue shown (AU 19): its measured stretch in protrusion times the
+    // measured length (the tip's advance past the lips), and half AU 26's opening
+    // (its dorsum over the lower incisors); formats/facs.json AU 19 takes these.
+    double tongue_out_mm = 0, tongue_lift_mm = 0;
     double specific_tension_kpa = 0;        // of human muscle in vivo
     // Measured closing forces of the sphincters (muscles.sphincter_forces): the
     // force group they fix and the force (N; a range's geometric mean).

@@ -34,6 +34,15 @@ constexpr double kIntercanineWidthMm = 34.0;  // adult maxillary intercanine wid
 constexpr double kCanineDepthMm = 9.0;     // arch depth from the incisors to the canines' line (the same)
 constexpr double kGumShare = 0.3;          // of a band's height: the gingiva above (below) the crowns
 constexpr double kToothWidthMm = 7.5;      // mean anterior tooth width (8.5 / 6.5 / 7.5 mm: Wheeler's)
+// The tongue's tip, a quarter circle turning down from the dorsum's front edge
+// (rendering shapes, not measurements): behind the lower incisors at rest, a
+// rounder front when shown; past the lips the shown dorsum hangs over the lower
+// lip at kTongueDroopDeg below the head's forward axis, so that its upper face
+// turns toward a viewer in front (level, it would be seen edge-on).
+constexpr int kTongueTipRows = 3;
+constexpr double kTongueTipRestMm = 1.5;
+constexpr double kTongueTipShownMm = 4.0;
+constexpr double kTongueDroopDeg = 30.0;
 
 struct Builder {
     std::vector<Eigen::Vector3d> V;
@@ -56,7 +65,7 @@ struct Builder {
 
 }  // namespace
 
-InnerSurfaces inner_surfaces(const HeadModel& head) {
+InnerSurfaces inner_surfaces(const HeadModel& head, const TongueShow& show) {
     InnerSurfaces out;
     const SkinCut* mouth = nullptr;
     for (const SkinCut& c : head.cuts)
@@ -103,6 +112,7 @@ InnerSurfaces inner_surfaces(const HeadModel& head) {
 
     Builder b;
     std::vector<int> on_mandible;
+    std::vector<std::pair<int, Eigen::Vector3d>> shown;  // the tongue's vertices' displacement when shown
     if (mouth) {
         const Eigen::Matrix3d axes =
             make_template_frame(head.landmarks, head.source.empty() ? "head model" : head.source).axes;
@@ -206,31 +216,106 @@ InnerSurfaces inner_surfaces(const HeadModel& head) {
             band_of(kIncisorDepthMm, y_edge, kUpperCrownMm, false);
             band_of(kIncisorDepthMm + kOverjetMm, y_edge + kOverbiteMm, kLowerCrownMm, true);
             out.teeth_vertices = int(b.V.size()) - first_tooth;
-            // the tongue: from behind the lower teeth back to the pocket's back
+            // the tongue: from behind the lower teeth back to the pocket's back, its
+            // tip curled down behind the incisors (kTongueTipRestMm)
             const int first_tongue = int(b.V.size());
             const int rows = 6;
-            std::vector<std::vector<int>> grid;
+            struct Column {
+                double x = 0;                   // across the head (lat)
+                std::vector<int> dorsum, tip;   // front to back; the tip's curl, top to bottom
+                std::vector<double> s;          // the dorsum's arc length from its front (mm)
+            };
+            std::vector<Column> columns;
+            auto curl = [&](const Eigen::Vector3d& q0, const Eigen::Vector3d& along, double radius, int k) {
+                // on a quarter circle from q0, leaving along `along` (in the head's
+                // mid-plane) and turning down
+                const double theta = 0.5 * M_PI * k / kTongueTipRows;
+                const Eigen::Vector3d t = along.normalized();
+                const Eigen::Vector3d down = (t.dot(up) * t - up).normalized();
+                return Eigen::Vector3d(q0 + radius * (std::sin(theta) * t + (1 - std::cos(theta)) * down));
+            };
             for (size_t k : span) {
                 const Eigen::Vector3d P = head.V.row(mouth->pairs[k].first).transpose();
                 const double x = lat.dot(P - c);
                 const double behind = z0 - fwd.dot(P - c) + kIncisorDepthMm + kOverjetMm + 2.0 + x * x / (2 * R);
                 if (behind >= 0.9 * D) continue;
                 const double t0 = 1.0 - std::asin(behind / D) / M_PI;
-                std::vector<int> col;
+                Column col;
+                col.x = x;
                 for (int j = 0; j <= rows; ++j) {
                     const double t = t0 + (0.5 - t0) * j / rows;
                     const Eigen::Vector3d q = P + D * std::sin(M_PI * t) * back + 0.5 * Hh * std::sin(2 * M_PI * t) * up;
-                    col.push_back(b.add(q, tongue_tc));
-                    with_mandible(col.back());
+                    col.s.push_back(j ? col.s.back() + (q - b.V[size_t(col.dorsum.back())]).norm() : 0.0);
+                    col.dorsum.push_back(b.add(q, tongue_tc));
+                    with_mandible(col.dorsum.back());
                 }
-                grid.push_back(col);
+                const Eigen::Vector3d q0 = b.V[size_t(col.dorsum[0])], q1 = b.V[size_t(col.dorsum[1])];
+                for (int k2 = 1; k2 <= kTongueTipRows; ++k2) {
+                    col.tip.push_back(b.add(curl(q0, q0 - q1, kTongueTipRestMm, k2), tongue_tc));
+                    with_mandible(col.tip.back());
+                }
+                columns.push_back(col);
             }
-            for (size_t k = 0; k + 1 < grid.size(); ++k)
-                for (int j = 0; j < rows; ++j) {
-                    const Eigen::Vector3d above = b.V[size_t(grid[k][size_t(j)])] + 30.0 * up;  // seen from above
-                    b.tri(grid[k][size_t(j)], grid[k + 1][size_t(j)], grid[k + 1][size_t(j + 1)], above);
-                    b.tri(grid[k][size_t(j)], grid[k + 1][size_t(j + 1)], grid[k][size_t(j + 1)], above);
+            for (size_t k = 0; k + 1 < columns.size(); ++k) {
+                // one strip from the curl's lower end over the tip to the root
+                std::vector<int> a(columns[k].tip.rbegin(), columns[k].tip.rend()),
+                    n(columns[k + 1].tip.rbegin(), columns[k + 1].tip.rend());
+                a.insert(a.end(), columns[k].dorsum.begin(), columns[k].dorsum.end());
+                n.insert(n.end(), columns[k + 1].dorsum.begin(), columns[k + 1].dorsum.end());
+                for (size_t j = 0; j + 1 < a.size(); ++j) {
+                    // seen from above on the dorsum, from the front on the tip
+                    const Eigen::Vector3d toward =
+                        b.V[size_t(a[j])] + 30.0 * (j < size_t(kTongueTipRows) ? Eigen::Vector3d(up + fwd) : up);
+                    b.tri(a[j], n[j], n[j + 1], toward);
+                    b.tri(a[j], n[j + 1], a[j + 1], toward);
                 }
+            }
+            // The tongue shown (AU 19): its foremost point out past the contact
+            // line by out_mm at the mid-line, the tip rounded over the tongue's
+            // width (a half circle); the dorsum raised to lift_mm above the lower
+            // incisal edge and level up to the lips, past them hanging over the
+            // lower lip (kTongueDroopDeg); the root (the last row) keeps its
+            // depth, the dorsum between stretches evenly.
+            if (show.out_mm > 0 && !columns.empty()) {
+                double w = 0;
+                for (const Column& col : columns) w = std::max(w, std::abs(col.x));
+                w += 1.0;  // the outer columns' tips stay just inside the circle
+                const double lower_edge = y_edge + kOverbiteMm, lift = lower_edge + show.lift_mm;
+                const double droop = std::tan(kTongueDroopDeg * M_PI / 180);
+                auto zf = [&](const Eigen::Vector3d& q) { return fwd.dot(q - c); };
+                auto yf = [&](const Eigen::Vector3d& q) { return up.dot(q - c); };
+                for (const Column& col : columns) {
+                    const Eigen::Vector3d front = b.V[size_t(col.dorsum.front())], root = b.V[size_t(col.dorsum.back())];
+                    const double z_root = zf(root), z_front = zf(front);
+                    const double z_tip =
+                        std::max(z_front, z0 + show.out_mm - w + std::sqrt(std::max(0.0, w * w - col.x * col.x)));
+                    auto height = [&](double z) { return z <= z0 ? lift : lift - droop * (z - z0); };
+                    // the dorsum with its front edge at z_edge, stretched evenly to the root, and its curl
+                    auto place = [&](double z_edge, std::vector<Eigen::Vector3d>& target) {
+                        target.clear();
+                        const double L = col.s.back();
+                        for (size_t j = 0; j < col.dorsum.size(); ++j) {
+                            const double z = z_edge + (z_root - z_edge) * col.s[j] / L;
+                            const Eigen::Vector3d q = b.V[size_t(col.dorsum[j])];
+                            target.push_back(q + (z - zf(q)) * fwd + (height(z) - yf(q)) * up);
+                        }
+                        for (int k2 = 1; k2 <= kTongueTipRows; ++k2)
+                            target.push_back(curl(target[0], target[0] - target[1], kTongueTipShownMm, k2));
+                    };
+                    // the foremost point (on the curl, ahead of the dorsum's edge) at z_tip
+                    std::vector<Eigen::Vector3d> target;
+                    place(z_tip, target);
+                    double ahead = -1e9;
+                    for (const Eigen::Vector3d& q : target) ahead = std::max(ahead, zf(q));
+                    place(z_tip - (ahead - zf(target[0])), target);
+                    for (size_t j = 0; j < col.dorsum.size(); ++j)
+                        shown.emplace_back(col.dorsum[j], target[j] - b.V[size_t(col.dorsum[j])]);
+                    for (int k2 = 1; k2 <= kTongueTipRows; ++k2) {
+                        const int v = col.tip[size_t(k2 - 1)];
+                        shown.emplace_back(v, target[col.dorsum.size() + size_t(k2 - 1)] - b.V[size_t(v)]);
+                    }
+                }
+            }
             out.tongue_vertices = int(b.V.size()) - first_tongue;
         }
     }
@@ -313,6 +398,10 @@ InnerSurfaces inner_surfaces(const HeadModel& head) {
     out.follow.setFromTriplets(b.follow.begin(), b.follow.end());
     out.on_mandible.assign(b.V.size(), 0);
     for (int v : on_mandible) out.on_mandible[size_t(v)] = 1;
+    if (!shown.empty()) {
+        out.tongue_out = Eigen::MatrixXd::Zero(Eigen::Index(b.V.size()), 3);
+        for (const auto& [v, d] : shown) out.tongue_out.row(v) = d.transpose();
+    }
     return out;
 }
 

@@ -56,6 +56,10 @@ struct InnerSurfaces {
     std::vector<uint8_t> on_mandible;
     Image texture;                       // the head's texture with the cavity block, or empty
     Eigen::MatrixXd skin_TC;             // the skin's texture coordinates in `texture`
+    // The tongue shown (AU 19, TongueShow): #W x 3, the tongue's vertices'
+    // displacement out of the mouth in the mandible's rest frame (the asset adds
+    // it to the mandible's own motion); zero elsewhere, empty without a show.
+    Eigen::MatrixXd tongue_out;
     // in this order: the pocket, the teeth, the tongue, the eyeballs
     int pocket_vertices = 0, teeth_vertices = 0, tongue_vertices = 0, eyeball_vertices = 0;
 };
@@ -63,10 +67,20 @@ struct InnerSurfaces {
 // Cavity colour of the pocket (RGB 0..255).
 extern const unsigned char kMouthCavityRgb[3];
 
+// How far the tongue comes out when shown (FACS AU 19; formats/facs.json
+// tongue_out_mm and tongue_lift_mm): its tip passes the lips' contact line at
+// the mid-line by out_mm; over the lower incisors its dorsum lies lift_mm above
+// their incisal edge; the root stays. The tip is rounded (a half circle over
+// the tongue's width) and, past the lips, the dorsum hangs over the lower lip
+// (inner_surfaces.cpp: the angle, a rendering choice).
+struct TongueShow {
+    double out_mm = 0, lift_mm = 0;
+};
+
 // The pocket of the mouth cut and the eyeball of every open eye; empty when the
-// head has neither. The texture is the head's with rows of the cavity colour
+// head has neither. With a tongue show (out_mm > 0), tongue_out its field. The texture is the head's with rows of the cavity colour
 // added at the bottom (the skin's texture coordinates rescaled into skin_TC); a
 // head without texture gets one of the renderer's skin tone.
-InnerSurfaces inner_surfaces(const HeadModel& head);
+InnerSurfaces inner_surfaces(const HeadModel& head, const TongueShow& show = {});
 
 }  // namespace mimik

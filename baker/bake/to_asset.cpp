@@ -79,6 +79,7 @@ void add_jaw_moves(nlohmann::json& j, const FieldRecipe& r) {
     if (r.jaw_forward_mm != 0) j["jaw_forward_mm"] = r.jaw_forward_mm;
     if (r.jaw_lateral_mm != 0) j["jaw_lateral_mm"] = r.jaw_lateral_mm;
     if (r.lips_closed_jaw_deg != 0) j["lips_closed_jaw_deg"] = r.lips_closed_jaw_deg;
+    if (r.tongue_out_mm != 0) j["tongue_out_mm"] = r.tongue_out_mm;  // not the jaw's, but moved with it
 }
 
 }  // namespace
@@ -120,7 +121,8 @@ nlohmann::json bake_metadata(const HeadModel& head, const ExpressionBake& b, con
         "gaze_r[k] * MUSCLE field \"gaze_r_<k>\" (the lid margins following the gaze, mm; k = upper_x, upper_y, "
         "lower_x, lower_y) + lip_roll[k] * MUSCLE field \"lip_roll_<k>\" (the lip margins rolling in, mm at the lip's "
         "middle; k = upper_y, upper_z, lower_y, lower_z) + puff_mm / puff.reference * MUSCLE field \"puff\" (air in "
-        "the closed mouth); AU, EMOTION and BLENDSHAPE fields are such sums";
+        "the closed mouth) + tongue_out_mm / tongue.reference_mm * MUSCLE field \"tongue\" (the tongue shown: its "
+        "vertices only); AU, EMOTION and BLENDSHAPE fields are such sums";
     doc["refine_splits"] = options.refine_splits;
     json muscles = json::array();
     for (const PlacedMuscle& m : b.muscles) muscles.push_back(muscle_metadata(m));
@@ -148,6 +150,10 @@ nlohmann::json bake_metadata(const HeadModel& head, const ExpressionBake& b, con
     if (b.puff.baked())
         doc["puff"] = {{"field", b.puff.name}, {"reference_mm", b.puff.reference},
                        {"what", "air in the closed mouth (AU 34), solved at the reference's largest motion"}};
+    if (b.tongue_reference > 0 && options.inner_surfaces)
+        doc["tongue"] = {{"field", "tongue"}, {"reference_mm", b.tongue_reference}, {"lift_mm", b.tongue_lift_mm},
+                         {"what", "the tongue shown (AU 19): its tip past the lips' contact line by reference_mm; "
+                                  "inner surfaces only, no skin moves"}};
     json intens = json::object();
     for (const auto& kv : b.facs.intensities) intens[std::string(1, kv.first)] = kv.second;
     doc["intensities"] = intens;
@@ -159,7 +165,8 @@ nlohmann::json bake_metadata(const HeadModel& head, const ExpressionBake& b, con
         aus.push_back({{"name", au.id()}, {"number", au.number}, {"label", au.name}, {"muscles", m},
                        {"jaw_deg", au.jaw_deg}, {"lids", au.lids}, {"jaw_forward_mm", au.jaw_forward_mm},
                        {"jaw_lateral_mm", au.jaw_lateral_mm}, {"lips_closed_jaw_deg", au.lips_closed_jaw_deg},
-                       {"gaze_mm", au.gaze_mm}, {"lip_roll_mm", au.lip_roll_mm}, {"puff_mm", au.puff_mm}});
+                       {"gaze_mm", au.gaze_mm}, {"lip_roll_mm", au.lip_roll_mm}, {"puff_mm", au.puff_mm},
+                       {"tongue_out_mm", au.tongue_out_mm}});
     }
     doc["action_units"] = aus;
     json emotions = json::array();
@@ -239,7 +246,10 @@ MimikAsset to_asset(const HeadModel& head, const ExpressionBake& b, const AssetO
     const Eigen::MatrixXd rest_n = mesh_normals(rest, r.F, fem::evaluate_normals(surface, r));
 
     // The mouth's pocket and the eyeballs, after the skin's vertices (inner_surfaces.hpp).
-    const InnerSurfaces inner = options.inner_surfaces ? inner_surfaces(head) : InnerSurfaces{};
+    TongueShow show;
+    show.out_mm = b.tongue_reference;
+    show.lift_mm = b.tongue_lift_mm;
+    const InnerSurfaces inner = options.inner_surfaces ? inner_surfaces(head, show) : InnerSurfaces{};
     const Eigen::Index ns = rest.rows(), ni = inner.V.rows();
     // Skin values at the head's nodes (the asset vertex of each node) -> inner vertices.
     auto inner_values = [&](const Eigen::MatrixXd& skin) {
@@ -299,6 +309,8 @@ MimikAsset to_asset(const HeadModel& head, const ExpressionBake& b, const AssetO
             const Eigen::MatrixXd m = mandible_motion(b, *recipe, jaw_rest);
             for (size_t i = 0; i < jaw_rows.size(); ++i) in.row(jaw_rows[i]) += m.row(Eigen::Index(i));
         }
+        if (recipe && recipe->tongue_out_mm != 0 && inner.tongue_out.rows() == ni)
+            in += (recipe->tongue_out_mm / b.tongue_reference) * inner.tongue_out;
         f.values.resize(ns + ni, 3);
         f.values << skin.cast<float>(), in.cast<float>();
         // The change of the recomputed normal at weight 1: blending it is exact
@@ -333,6 +345,11 @@ MimikAsset to_asset(const HeadModel& head, const ExpressionBake& b, const AssetO
         for (size_t k = 0; k < b.lip_roll_names.size(); ++k)
             add(MIMIK_FIELD_MUSCLE, b.lip_roll_names[k], b.lip_roll_coefficients[k]);
         if (b.puff.baked()) add(MIMIK_FIELD_MUSCLE, b.puff.name, b.puff.coefficients);
+        if (inner.tongue_out.rows() == ni && ni > 0) {
+            FieldRecipe unit;  // the tongue shown at its reference; no skin moves
+            unit.tongue_out_mm = b.tongue_reference;
+            add(MIMIK_FIELD_MUSCLE, "tongue", b.coefficients(FieldRecipe{}), &unit);
+        }
     }
     if (options.keep_au_fields)
         for (size_t i = 0; i < b.au_names.size(); ++i)

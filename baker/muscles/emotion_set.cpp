@@ -103,6 +103,7 @@ Activation terms_activation(const std::vector<EmotionTerm>& terms, const FacsTab
         a.lid_l += t.intensity * au->lids;
         a.lid_r += t.intensity * au->lids;
         a.puff_mm += t.intensity * au->puff_mm;
+        a.tongue_out_mm += t.intensity * au->tongue_out_mm;
         for (size_t k = 0; k < 4; ++k) {
             a.gaze_l[k] += t.intensity * au->gaze_mm[k];
             a.gaze_r[k] += t.intensity * au->gaze_mm[k];
@@ -120,7 +121,7 @@ Activation emotion_activation(const Emotion& emotion, const FacsTable& facs,
     // Besides the muscles, the bake's other unit fields as mimik-editor shows
     // them (a stored MUSCLE field each, activation 1 = the field as baked): the
     // eyelids' closing, the gaze's lid motion and the lips' roll (1 mm) and the
-    // jaw's other movements at their references.
+    // jaw's other movements, the puff and the tongue's show at their references.
     const FacsTable::JawMoveReferences ref = facs.jaw_move_references();
     for (const auto& mw : emotion.muscles) {
         if (mw.first == "lid_l" || mw.first == "lid_r") {
@@ -142,6 +143,10 @@ Activation emotion_activation(const Emotion& emotion, const FacsTable& facs,
         if (margin) continue;  // a lid or lip margin's unit field
         if (mw.first == "puff") {
             a.puff_mm += mw.second * ref.puff_mm;
+            continue;
+        }
+        if (mw.first == "tongue") {
+            a.tongue_out_mm += mw.second * ref.tongue_out_mm;
             continue;
         }
         if (mw.first == "jaw_forward" || mw.first == "jaw_left" || mw.first == "jaw_right" ||

@@ -60,6 +60,7 @@ struct Activation {
     std::array<double, 4> gaze_l{}, gaze_r{};  // lid margins' gaze motion per eye (ActionUnit::gaze_mm, mm)
     std::array<double, 4> lip_roll{};  // lip margins' roll (ActionUnit::lip_roll_mm, mm)
     double puff_mm = 0;                // the puff's largest motion (ActionUnit::puff_mm, mm)
+    double tongue_out_mm = 0;          // the tongue's show (ActionUnit::tongue_out_mm, mm)
 };
 Activation terms_activation(const std::vector<EmotionTerm>& terms, const FacsTable& facs,
                             const std::vector<std::string>& muscle_names, bool with_jaw);

@@ -81,11 +81,16 @@ FacsTable load_facs(const std::string& path, const MuscleTemplate& muscles) {
         au.jaw_forward_mm = n.has("jaw_forward_mm") ? n["jaw_forward_mm"].number(0.0, 20.0) : 0.0;
         au.jaw_lateral_mm = n.has("jaw_lateral_mm") ? n["jaw_lateral_mm"].number(0.0, 20.0) : 0.0;
         au.lips_closed_jaw_deg = n.has("lips_closed_jaw_deg") ? n["lips_closed_jaw_deg"].number(0.0, 45.0) : 0.0;
-        if (n.has("gaze")) read_margins(n["gaze"], "[x, y] (mm, x toward the subject's left, y up)", 15.0, au.gaze_mm);
+        if (n.has("gaze") && n.has("lid_margins"))
+            n["lid_margins"].fail("the lid margins' motion is given once: gaze (the eyes turning) or lid_margins");
+        for (const char* key : {"gaze", "lid_margins"})
+            if (n.has(key)) read_margins(n[key], "[x, y] (mm, x toward the subject's left, y up)", 15.0, au.gaze_mm);
         if (n.has("lip_roll")) read_margins(n["lip_roll"], "[y, z] (mm, y up, z forward)", 20.0, au.lip_roll_mm);
         au.puff_mm = n.has("puff_mm") ? n["puff_mm"].number(0.0, 40.0) : 0.0;
+        au.tongue_out_mm = n.has("tongue_out_mm") ? n["tongue_out_mm"].number(0.0, 60.0) : 0.0;
+        if (au.shows_tongue()) au.tongue_lift_mm = n["tongue_lift_mm"].number(0.0, 30.0);  // required with it
         if (au.sideways() && (au.jaw_deg != 0 || au.jaw_forward_mm != 0 || au.lips_closed_jaw_deg != 0 || au.lids != 0 ||
-                              au.gazes() || au.rolls_lips() || au.puffs() || !au.muscles.empty()))
+                              au.gazes() || au.rolls_lips() || au.puffs() || au.shows_tongue() || !au.muscles.empty()))
             n["jaw_lateral_mm"].fail("a sideways unit moves the jaw only (its side is the direction; muscles, lids "
                                      "or other jaw motions would be one-sided)");
         t.action_units.push_back(au);
@@ -100,6 +105,10 @@ FacsTable::JawMoveReferences FacsTable::jaw_move_references() const {
         r.lateral_mm = std::max(r.lateral_mm, au.jaw_lateral_mm);
         r.lips_closed_jaw_deg = std::max(r.lips_closed_jaw_deg, au.lips_closed_jaw_deg);
         r.puff_mm = std::max(r.puff_mm, au.puff_mm);
+        if (au.tongue_out_mm > r.tongue_out_mm) {
+            r.tongue_out_mm = au.tongue_out_mm;
+            r.tongue_lift_mm = au.tongue_lift_mm;
+        }
     }
     return r;
 }

@@ -34,6 +34,8 @@ struct ActionUnit {
     // frame of muscles/template_frame.hpp (x toward the subject's left, y up,
     // mm): upper margin x, y, lower margin x, y, at the margin's landmarks
     // (bake/eyelid_fields.hpp). The same for both eyes; a side names the eye.
+    // formats/facs.json: "gaze"; "lid_margins" for a unit that moves the margins
+    // without turning the eyes (AU 6, 7 raise the lower lid), the same fields.
     std::array<double, 4> gaze_mm{};
     // The lips rolled in over the teeth at full intensity (AU 28, lip suck): the
     // middle of each lip's free margin (the mouth cut's side) moves by this in the
@@ -43,10 +45,19 @@ struct ActionUnit {
     // The puff (AU 34): air in the closed mouth, the largest motion of the skin
     // at full intensity (mm, bake/cheek_puff.hpp).
     double puff_mm = 0;
+    // The tongue shown (AU 19): how far its tip passes the lips' contact line at
+    // full intensity (mm). The tongue is an inner surface, not skin: it moves
+    // with the mandible and, by this, forward out of the mouth
+    // (bake/inner_surfaces.hpp tongue_out); the unit moves no skin of its own.
+    double tongue_out_mm = 0;
+    // ... and its dorsum's height above the lower incisal edge as it passes the
+    // teeth (mm; given with tongue_out_mm).
+    double tongue_lift_mm = 0;
     bool sideways() const { return jaw_lateral_mm != 0; }
     bool gazes() const { return gaze_mm != std::array<double, 4>{}; }
     bool rolls_lips() const { return lip_roll_mm != std::array<double, 4>{}; }
     bool puffs() const { return puff_mm != 0; }
+    bool shows_tongue() const { return tongue_out_mm != 0; }
 
     // The standard code, two digits at least ("AU01", "AU12"), as OpenFace and
     // py-feat name action units; the .mimik field and metadata name.
@@ -68,10 +79,12 @@ struct FacsTable {
     std::map<char, double> intensities;  // 'A'..'E' -> fraction of full activation
     std::vector<ActionUnit> action_units;
 
-    // The references the bake solves the jaw's other movements and the puff at:
+    // The references the bake solves the jaw's other movements, the puff and the
+    // tongue's show at:
     // the largest of the units' (0 where no unit has the movement).
     struct JawMoveReferences {
-        double forward_mm = 0, lateral_mm = 0, lips_closed_jaw_deg = 0, puff_mm = 0;
+        double forward_mm = 0, lateral_mm = 0, lips_closed_jaw_deg = 0, puff_mm = 0, tongue_out_mm = 0;
+        double tongue_lift_mm = 0;  // the lift of the unit with the largest tongue_out_mm
     };
     JawMoveReferences jaw_move_references() const;
 

@@ -26,6 +26,7 @@
 #include "acquire/volume/scan_volume.hpp"
 #include "acquire/scan/scan.hpp"
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cstdio>
@@ -229,6 +230,26 @@ void check_gaze(const HeadModel& head, const ExpressionBake& b, const Eigen::Mat
     const double right = find_point(points, "lid_upper_r")->at(head.F, f).norm();
     std::printf("  one eye looking down: left upper lid %.2f mm, right %.3f mm\n", left, right);
     CHECK(right < 0.05 * left);
+    // AU 6 / 7 raise the lower lid (formats/facs.json lid_margins, the same
+    // unit fields): its lid point rises by 0.8 .. 1.5 of the margin's profile
+    // there (the orbicularis also lifts the skin below it).
+    for (int code : {6, 7}) {
+        const ActionUnit* au = b.facs.find(code);
+        REQUIRE(au != nullptr);
+        REQUIRE(au->gazes());
+        const auto it = std::find(b.au_names.begin(), b.au_names.end(), au->id());
+        REQUIRE(it != b.au_names.end());
+        const Eigen::MatrixXd& f = b.au_fields[size_t(it - b.au_names.begin())];
+        const double want = gaze_profile(0.5) * au->gaze_mm[3];
+        for (const char* side : {"l", "r"}) {
+            const Eigen::Vector3d lower = axes.transpose() * find_point(points, std::string("lid_lower_") + side)->at(head.F, f);
+            const Eigen::Vector3d upper = axes.transpose() * find_point(points, std::string("lid_upper_") + side)->at(head.F, f);
+            std::printf("  AU%d lid_lower_%s up %.2f mm (the margin's middle %.2f), lid_upper_%s up %.2f mm\n", code, side,
+                        lower.y(), want, side, upper.y());
+            CHECK(lower.y() > 0.8 * want);
+            CHECK(lower.y() < 1.5 * want);
+        }
+    }
 }
 
 // Triangles of the skin a displacement field turns over (deformed face normal
@@ -440,6 +461,94 @@ void check_teeth(const HeadModel& head, const ExpressionBake& b) {
               .norm() < 1e-4);
 }
 
+// The tongue shown (AU 19; ARKit tongueOut = AU 19 + 26): the written asset
+// moves the tongue's vertices out of the mouth, no skin; its tip passes the
+// lips' contact line by the FACS table's tongue_out_mm at the mid-line; with
+// the jaw dropped (tongueOut) the shown tongue lies over the lower lip, not
+// through it; none of its triangles turns over; no other field shows it.
+void check_tongue(const HeadModel& head, const ExpressionBake& b, const Eigen::Matrix3d& axes) {
+    if (!mouth_cut(head)) return;
+    REQUIRE(b.tongue_reference > 0);
+    AssetOptions ao;
+    ao.keep_force_fields = false;
+    ao.normal_deltas = false;
+    ao.blendshapes = blendshape_recipes(default_blendshapes(), b);
+    const MimikAsset a = to_asset(head, b, ao);
+    TongueShow show;
+    show.out_mm = b.tongue_reference;
+    show.lift_mm = b.tongue_lift_mm;
+    const InnerSurfaces inner = inner_surfaces(head, show);
+    REQUIRE(inner.tongue_out.rows() == inner.V.rows());
+    const Eigen::Index ns = a.V.rows() - inner.V.rows();
+    const Eigen::Index first = inner.pocket_vertices + inner.teeth_vertices, count = inner.tongue_vertices;
+    auto field = [&](mimik_field_kind kind, const std::string& name) -> const AssetField& {
+        for (const AssetField& f : a.fields)
+            if (f.kind == kind && f.name == name) return f;
+        FAIL("no field " << name);
+        return a.fields.front();
+    };
+    const AssetField& au19 = field(MIMIK_FIELD_ACTION_UNIT, "AU19");
+    const AssetField& unit = field(MIMIK_FIELD_MUSCLE, "tongue");
+    const AssetField& shape = field(MIMIK_FIELD_BLENDSHAPE, "tongueOut");
+    // no skin moves in AU 19; it is its unit field
+    CHECK(au19.values.topRows(ns).cwiseAbs().maxCoeff() == 0.0f);
+    CHECK((au19.values - unit.values).cwiseAbs().maxCoeff() == 0.0f);
+    // the contact line's front at the mid-line, and the lower lip's margin there
+    const Eigen::Vector3d lat = axes.col(0), up = axes.col(1), fwd = axes.col(2);
+    const SkinCut* mouth = nullptr;
+    for (const SkinCut& c : head.cuts)
+        if (c.name == "mouth") mouth = &c;
+    REQUIRE(mouth);
+    const Eigen::Vector3d centre = 0.5 * (head.V.row(mouth->ends[0]) + head.V.row(mouth->ends[1])).transpose();
+    std::pair<int, int> mid = mouth->pairs.front();
+    for (const auto& pr : mouth->pairs)
+        if (std::abs(lat.dot(head.V.row(pr.second).transpose() - centre)) <
+            std::abs(lat.dot(head.V.row(mid.second).transpose() - centre)))
+            mid = pr;
+    const double z0 = fwd.dot(head.V.row(mid.first).transpose() - centre);
+    const BlendshapeRecipe* tongue_out = nullptr;
+    for (const BlendshapeRecipe& r : ao.blendshapes.shapes)
+        if (r.name == "tongueOut") tongue_out = &r;
+    REQUIRE(tongue_out);
+    const Eigen::Vector3d lip = head.V.row(mid.second).transpose() + b.field(tongue_out->recipe).row(mid.second).transpose();
+    double tip = -1e9, tip_shown = -1e9, over_lip = 1e9;
+    int above = 0;
+    for (Eigen::Index v = ns + first; v < ns + first + count; ++v) {
+        const Eigen::Vector3d p = a.V.row(v).cast<double>().transpose();
+        tip = std::max(tip, fwd.dot(p + au19.values.row(v).cast<double>().transpose() - centre) - z0);
+        const Eigen::Vector3d q = p + shape.values.row(v).cast<double>().transpose();
+        tip_shown = std::max(tip_shown, fwd.dot(q - lip));
+        // the dorsum's height over the lower lip's margin where it passes above it
+        if (std::abs(fwd.dot(q - lip)) < 2.0 && std::abs(lat.dot(q - lip)) < 5.0) {
+            over_lip = std::min(over_lip, up.dot(q - lip));
+            ++above;
+        }
+    }
+    // no triangle of the tongue turns over when shown
+    int flips = 0, tongue_tris = 0;
+    for (Eigen::Index f = 0; f < inner.F.rows(); ++f) {
+        if (inner.F(f, 0) < first || inner.F(f, 0) >= first + count) continue;
+        ++tongue_tris;
+        Eigen::Vector3d p[3], q[3];
+        for (int k = 0; k < 3; ++k) {
+            p[k] = inner.V.row(inner.F(f, k)).transpose();
+            q[k] = p[k] + inner.tongue_out.row(inner.F(f, k)).transpose();
+        }
+        if ((p[1] - p[0]).cross(p[2] - p[0]).dot((q[1] - q[0]).cross(q[2] - q[0])) <= 0) ++flips;
+    }
+    std::printf("  tongue shown (AU 19, %.1f mm): tip %.2f mm past the contact line; tongueOut (AU 19 + 26): tip "
+                "%.2f mm ahead of the lower lip's margin, the dorsum %.2f mm above it; %d of %d triangles turned over\n",
+                b.tongue_reference, tip, tip_shown, over_lip, flips, tongue_tris);
+    CHECK(std::abs(tip - b.tongue_reference) < 0.5);
+    CHECK(tip_shown > 0.5 * b.tongue_reference);
+    CHECK(above > 0);
+    CHECK(over_lip > 0.0);
+    CHECK(flips == 0);
+    // no other unit shows the tongue: the AU 26 field moves it as the mandible only
+    for (const char* still : {"AU12", "AU10", "AU28"})
+        CHECK(field(MIMIK_FIELD_ACTION_UNIT, still).values.middleRows(ns + first, count).cwiseAbs().maxCoeff() == 0.0f);
+}
+
 ExpressionBake bake_and_check(const HeadModel& head, double min_corner_mm, double max_corner_mm,
                               double min_chin_follow = 0.8, double max_lid_travel_mm = 0) {
     const auto t0 = std::chrono::steady_clock::now();
@@ -473,6 +582,7 @@ ExpressionBake bake_and_check(const HeadModel& head, double min_corner_mm, doubl
     check_gaze(head, b, axes);
     check_lip_roll(head, b, axes);
     check_puff(head, b, axes);
+    check_tongue(head, b, axes);
     return b;
 }
 

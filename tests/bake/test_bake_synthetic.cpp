@@ -4,6 +4,7 @@
 #include <doctest/doctest.h>
 
 #include "bake/bake_expressions.hpp"
+#include "bake/facial_motion.hpp"
 #include "bake/to_asset.hpp"
 #include "expression_checks.hpp"
 #include "fem/skin_solver.hpp"
@@ -13,6 +14,7 @@
 #include "synthetic_head.hpp"
 #include "write/mimik_writer.hpp"
 
+#include <algorithm>
 #include <cstdio>
 
 using namespace mimik;
@@ -53,18 +55,34 @@ TEST_CASE("bake: one block of unit fields with small residuals") {
     CHECK(b.muscle_fields.size() == b.muscles.size());
     CHECK(b.has_jaw);
     // the synthetic head has no mouth cut: no lips to close (AU 8), to roll
-    // (AU 28) or to seal for a puff (AU 34); the jaw's thrust and both sideways
+    // (AU 28), to seal for a puff (AU 34) or to show the tongue through (AU 19,
+    // no tongue either); the jaw's thrust and both sideways
     // moves are solved
     CHECK(!b.lips_closed.baked());
     CHECK(b.lip_roll_names.empty());
     CHECK(!b.puff.baked());
+    CHECK(b.tongue_reference == 0.0);
     CHECK(jaw_moves(b).size() == 3);
     CHECK(b.residuals.size() == b.muscles.size() + 1 + 3);
     for (double r : b.residuals) CHECK(r < 1e-8);
     CHECK(b.emotion_names.size() == 6);
-    // every unit but the sideways AU 30 (a side is its direction) and AU 8, 28, 34
-    CHECK(b.au_names.size() == b.facs.action_units.size() - 4);
+    // every unit but the sideways AU 30 (a side is its direction) and AU 8, 19, 28, 34
+    CHECK(b.au_names.size() == b.facs.action_units.size() - 5);
+    CHECK(std::find(b.au_names.begin(), b.au_names.end(), "AU19") == b.au_names.end());
     for (const Eigen::MatrixXd& f : b.muscle_fields) CHECK(max_abs(f) > 0.05);
+}
+
+TEST_CASE("bake: the tongue's show takes its amounts from the measurements' file") {
+    // formats/facs.json AU 19 against formats/facial_motion.json tongue: the
+    // measured stretch times the measured length, half AU 26's opening.
+    const FacialMotionData fm = default_facial_motion();
+    const ActionUnit* au = baked().facs.find(19);
+    REQUIRE(au);
+    CHECK(fm.tongue_out_mm == doctest::Approx(0.2 * 40.0));
+    CHECK(au->tongue_out_mm == doctest::Approx(fm.tongue_out_mm));
+    CHECK(fm.tongue_lift_mm == doctest::Approx(15.8 / 2));
+    CHECK(au->tongue_lift_mm == doctest::Approx(fm.tongue_lift_mm));
+    CHECK(au->muscles.empty());  // no skin of its own
 }
 
 TEST_CASE("bake: superposition is exact") {

@@ -225,7 +225,8 @@ TEST_CASE("blendshapes: a shape whose unit the FACS table lacks is skipped with 
                 s.find("closing of the lips") != std::string::npos) ||
                (au->gazes() && b.gaze_names.empty() && s.find("no open eye") != std::string::npos) ||
                (au->rolls_lips() && b.lip_roll_names.empty() && s.find("no mouth cut") != std::string::npos) ||
-               (au->puffs() && !b.puff.baked() && s.find("no vestibule") != std::string::npos)));
+               (au->puffs() && !b.puff.baked() && s.find("no vestibule") != std::string::npos) ||
+               (au->shows_tongue() && b.tongue_reference == 0 && s.find("no mouth cut") != std::string::npos)));
     }
     std::printf("shipped blendshapes on the shipped FACS table: %zu baked, %zu skipped\n", shipped.shapes.size(),
                 shipped.skipped.size());
