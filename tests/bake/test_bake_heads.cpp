@@ -410,6 +410,14 @@ void check_mouth_pocket(const HeadModel& head) {
     CHECK(same_way == 0);
 }
 
+// The written asset's field of this kind and name; fails the test without it.
+const AssetField& asset_field(const MimikAsset& a, mimik_field_kind kind, const std::string& name) {
+    for (const AssetField& f : a.fields)
+        if (f.kind == kind && f.name == name) return f;
+    FAIL("no field " << name);
+    return a.fields.front();
+}
+
 // The teeth and the tongue behind the lips (bake/inner_surfaces.hpp), as the
 // written asset moves them: the upper teeth stay in every field; the lower
 // teeth and the tongue move as the mandible, exactly (to float precision) its
@@ -426,10 +434,7 @@ void check_teeth(const HeadModel& head, const ExpressionBake& b) {
     const Eigen::Index first = a.V.rows() - inner.V.rows() + inner.pocket_vertices;
     const Eigen::Index upper = inner.teeth_vertices / 2, count = inner.teeth_vertices + inner.tongue_vertices;
     auto field = [&](mimik_field_kind kind, const std::string& name) -> const AssetField& {
-        for (const AssetField& f : a.fields)
-            if (f.kind == kind && f.name == name) return f;
-        FAIL("no field " << name);
-        return a.fields.front();
+        return asset_field(a, kind, name);
     };
     const AssetField& jaw = field(MIMIK_FIELD_MUSCLE, "jaw");
     double upper_moves = 0, off_rotation = 0, lower_moves = 0;
@@ -482,10 +487,7 @@ void check_tongue(const HeadModel& head, const ExpressionBake& b, const Eigen::M
     const Eigen::Index ns = a.V.rows() - inner.V.rows();
     const Eigen::Index first = inner.pocket_vertices + inner.teeth_vertices, count = inner.tongue_vertices;
     auto field = [&](mimik_field_kind kind, const std::string& name) -> const AssetField& {
-        for (const AssetField& f : a.fields)
-            if (f.kind == kind && f.name == name) return f;
-        FAIL("no field " << name);
-        return a.fields.front();
+        return asset_field(a, kind, name);
     };
     const AssetField& au19 = field(MIMIK_FIELD_ACTION_UNIT, "AU19");
     const AssetField& unit = field(MIMIK_FIELD_MUSCLE, "tongue");
