@@ -40,6 +40,13 @@ NodeFit fit_node(const DofMap& dofs, const Eigen::MatrixXd& values,
         }
     };
     add_ring(false);
+    // A candidate for a chain of known nodes by free skin (a held lid or lip
+    // margin): at most two known neighbours, and a free one.
+    bool free_neighbour = false;
+    for (int c : dofs.seam_group(master))
+        for (int q : dofs.neighbours(c))
+            if (dofs.master(q) != master && !usable(q)) free_neighbour = true;
+    const bool chain = known != nullptr && free_neighbour && r.size() <= 2;
     if (r.size() < 6) add_ring(true);
     NodeFit fit;
     const int n = static_cast<int>(r.size());
@@ -54,6 +61,7 @@ NodeFit fit_node(const DofMap& dofs, const Eigen::MatrixXd& values,
         A.row(i) << s.x(), s.y(), 0.5 * s.x() * s.x(), s.x() * s.y(), 0.5 * s.y() * s.y();
         B.row(i) = df[i];
     }
+    bool quadratic = false;
     if (n >= 5) {
         Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(A);
         qr.setThreshold(1e-8);
@@ -61,9 +69,53 @@ NodeFit fit_node(const DofMap& dofs, const Eigen::MatrixXd& values,
             const Eigen::MatrixXd x = qr.solve(B);
             fit.g = x.topRows(2) / h;
             fit.h = x.bottomRows(3) / (h * h);
-            return fit;
+            quadratic = true;
         }
     }
+    // On a chain the data is a curve, and only the derivative along it is
+    // known. Points along a smooth curve lie nearly on a conic through the node,
+    // so a fit in (u, v) is all but undetermined across the curve and turns the
+    // values' variation along it into a slope across (on james's smoothed lid
+    // margins: a free node thrown 3 m by a blink, 36 mm by a 1 mm gaze unit; the
+    // ray grid's stair, two rows of points, had hidden it). Along the curve's
+    // direction t (the points' principal axis): f(q) - f(p) = a s + b s^2 / 2,
+    // s = r . t, and across it the minimum-norm slope, 0. The quadratic in
+    // (u, v) is kept where it is the data's (a held region's corner, whose
+    // farther known nodes span the plane): where its slope differs from the
+    // chain's by no more than the values differ across the points,
+    // |g_quad - g_chain| h <= max |f(q) - f(p)|; an undetermined one differs by
+    // orders of magnitude more.
+    if (chain && n >= 2) {
+        NodeFit along;
+        Eigen::Matrix2d S = Eigen::Matrix2d::Zero();
+        for (const auto& p : r) S += p * p.transpose() / (h * h);
+        const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(S);
+        const Eigen::Vector2d t = eig.eigenvectors().col(1);
+        Eigen::MatrixXd A1(n, 2);
+        Eigen::MatrixXd B1(n, 3);
+        for (int i = 0; i < n; ++i) {
+            const double si = r[i].dot(t) / h;
+            A1.row(i) << si, 0.5 * si * si;
+            B1.row(i) = df[i];
+        }
+        Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod(A1);
+        cod.setThreshold(1e-8);
+        if (cod.rank() == 2) {
+            const Eigen::MatrixXd x = cod.solve(B1);
+            along.g = t * x.row(0) / h;
+            const Eigen::Vector3d tt(t.x() * t.x(), t.x() * t.y(), t.y() * t.y());
+            along.h = tt * x.row(1) / (h * h);
+        } else if (cod.rank() == 1) {
+            Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> lin(A1.leftCols(1));
+            lin.setThreshold(1e-8);
+            along.g = t * lin.solve(B1).row(0) / h;
+        }
+        double range = 0;
+        for (int i = 0; i < n; ++i) range = std::max(range, B.row(i).norm());
+        if (quadratic && (fit.g - along.g).norm() * h <= range) return fit;
+        return along;
+    }
+    if (quadratic) return fit;
     // Linear; where the points are collinear (a one-node-wide held strip) the
     // minimum-norm solution keeps the slope along them and sets the other to 0.
     Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod(A.leftCols(2));

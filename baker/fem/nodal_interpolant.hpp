@@ -6,9 +6,13 @@
 // ring of every node of its seam group, plus the two-ring where the one-ring has
 // fewer than 6 usable nodes) of  f(q) - f(p) = g . r + r^T H r / 2,  r = uv(q) - uv(p):
 // quadratic (g, H) where the points allow it, else linear (g; the minimum-norm
-// slope where the points are collinear), else zero slope.
-// Exact for quadratic fields. Edge normal slope: the mean of the two end-node
-// fits' derivatives at the edge midpoint, along the edge's global normal.
+// slope where the points are collinear), else zero slope. A known node with at
+// most two known neighbours and a free one (on a chain of held nodes by free
+// skin: a lid or lip margin) is fitted along the chain, a quadratic in the
+// distance along the points' principal direction with no slope across (the
+// data hold none), unless the quadratic in (u, v) is determined by them: its
+// slope differs from the chain's by no more than the values differ across
+// the points (a held region's corner).
 
 #include "fem/dof_map.hpp"
 

@@ -11,6 +11,7 @@ add_library(mimik_surface STATIC
   lip_contact_cut.cpp
   range_grid.cpp
   regular_mesh.cpp
+  smooth_opening_borders.cpp
   surface_importance.cpp
   uv_triangle_quality.cpp
   vertex_adjacency.cpp

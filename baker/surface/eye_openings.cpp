@@ -67,7 +67,7 @@ struct Spline {
 // around the eye (james's deep-set upper lid: at most 3.4 spacings), the wall
 // of a character head's eye hole is (ICT: 6-19). The rays from the spline to
 // the jump are in the hole.
-constexpr double kCliffSlope = 5.67;
+constexpr double kCliffSlope = kJumpEdgeSlope;
 
 int snap_to_hole(const RangeImage& range, GridOpening& o, double globe_radius_mm) {
     int added = 0;

@@ -18,6 +18,12 @@
 
 namespace mimik {
 
+// A depth step between two adjacent rays steeper than this many ray spacings is
+// a jump edge, not skin: steeper than any surface seen at under 80 degrees
+// from the ray (tan 80 = 5.67; the substitute skull's rule for jumps,
+// acquire/scan/substitute_skull.cpp).
+constexpr double kJumpEdgeSlope = 5.67;
+
 // One GridOpening per open eye ("eye_l", "eye_r"); notes say why an eye has none.
 std::vector<GridOpening> eye_openings(const RangeImage& range, std::vector<std::string>* notes = nullptr,
                                       double globe_radius_mm = 0);

@@ -147,6 +147,60 @@ void complete_margins(SurfaceMesh& mesh) {
     }
 }
 
+// The inner corners of an opening's stair: where the hole's height changes by
+// a row from one column to the next, a grid cell has three skin corners and
+// one ray inside the opening, and its two kept neighbours make the border turn
+// twice by 90 degrees there. The triangle of its three skin corners fills it,
+// so the border crosses the cell along its diagonal (a turn of 45 degrees on
+// a square cell) and the corner node between becomes interior. Only where both
+// of that triangle's grid edges are already borders of kept cells: the result
+// stays a manifold whose border is one loop per opening. Counter-clockwise in
+// (u, v) like every cell's triangles.
+template <class NodeAt>
+void fill_opening_corners(const RangeImage& range, const FaceGrid& grid, const std::vector<GridOpening>& openings,
+                          NodeAt&& N, std::vector<Eigen::Vector3i>& tris) {
+    if (openings.empty()) return;
+    const int J = grid.J(), R = range.rows;
+    std::vector<uint8_t> inside(size_t(R) * range.cols, 0);  // rays of an opening
+    for (const GridOpening& o : openings)
+        for (size_t k = 0; k < o.upper.size(); ++k) {
+            const int col = ((o.first_col + int(k)) % range.cols + range.cols) % range.cols;
+            for (int r = 0; r < R; ++r)
+                if (r > o.lower[k] && r < o.upper[k]) inside[size_t(r) * range.cols + col] = 1;
+        }
+    std::map<std::pair<int, int>, int> uses;
+    for (const Eigen::Vector3i& t : tris)
+        for (int k = 0; k < 3; ++k) ++uses[{std::min(t[k], t[(k + 1) % 3]), std::max(t[k], t[(k + 1) % 3])}];
+    auto border = [&](int a, int b) {
+        auto it = uses.find({std::min(a, b), std::max(a, b)});
+        return it != uses.end() && it->second == 1;
+    };
+    std::vector<Eigen::Vector3i> added;
+    for (int r = 0; r + 1 < R; ++r)
+        for (int j = 0; j + 1 < J; ++j) {
+            if (grid.has(r, j)) continue;
+            // corners a (r, j), b (r, j + 1), c (r + 1, j + 1), d (r + 1, j)
+            const int rr[4] = {r, r, r + 1, r + 1}, jj[4] = {j, j + 1, j + 1, j};
+            int missing = -1, holes = 0;
+            bool others = true;
+            for (int q = 0; q < 4; ++q) {
+                if (inside[size_t(rr[q]) * range.cols + grid.sel[size_t(jj[q])].first]) {
+                    missing = q;
+                    ++holes;
+                } else if (N(rr[q], jj[q]) < 0 || !skin_ray(range, grid.left_out, rr[q], grid.sel[size_t(jj[q])].first)) {
+                    others = false;
+                }
+            }
+            if (holes != 1 || !others) continue;
+            // the three skin corners after the missing one, counter-clockwise
+            const int p = N(rr[(missing + 1) % 4], jj[(missing + 1) % 4]), q = N(rr[(missing + 2) % 4], jj[(missing + 2) % 4]),
+                      s = N(rr[(missing + 3) % 4], jj[(missing + 3) % 4]);
+            if (!border(p, q) || !border(q, s)) continue;
+            added.push_back({p, q, s});
+        }
+    tris.insert(tris.end(), added.begin(), added.end());
+}
+
 }  // namespace
 
 void validate_range_image(const RangeImage& range) {
@@ -360,6 +414,7 @@ SurfaceMesh regular_mesh(const RangeImage& range, const RegularMeshOptions& opti
                 tris.push_back({b, c, d});
             }
         }
+    fill_opening_corners(range, grid, options.openings, N, tris);
     mesh.F.resize(Eigen::Index(tris.size()), 3);
     for (size_t t = 0; t < tris.size(); ++t) mesh.F.row(Eigen::Index(t)) = tris[t].transpose();
     complete_margins(mesh);

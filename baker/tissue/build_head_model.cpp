@@ -7,6 +7,7 @@
 #include "surface/lip_contact_cut.hpp"
 #include "surface/mesh_geometry.hpp"
 #include "surface/regular_mesh.hpp"
+#include "surface/smooth_opening_borders.hpp"
 #include "surface/surface_importance.hpp"
 #include "tissue/anisotropy_maps.hpp"
 #include "tissue/property_maps.hpp"
@@ -15,6 +16,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <numeric>
 #include <sstream>
@@ -116,7 +118,37 @@ HeadModel build_head_model(const RangeImage& range, const HeadModelOptions& opti
         ro.openings = eye_openings(range, &notes, options.eyeball_radius_mm);
         for (const std::string& n : notes) progress.info(n);
     }
-    const SurfaceMesh regular = regular_mesh(range, ro);
+    // The decimation's rules on triangle shape hold for the borders' smoothing too.
+    DecimateOptions dopt;
+    dopt.target_nodes = options.target_nodes;
+    dopt.feature_weight = options.feature_weight;
+    SurfaceMesh regular = regular_mesh(range, ro);
+    if (!regular.eyes.empty()) {
+        std::vector<BorderSmoothness> before;
+        for (const LidOpening& eye : regular.eyes)
+            for (const std::vector<int>* margin : {&eye.upper, &eye.lower})
+                before.push_back(border_smoothness(regular.V, regular.UV, *margin));
+        const BorderSmoothingReport sr = smooth_opening_borders(regular, range, ro.openings, dopt.min_uv_angle_deg,
+                                                            dopt.max_normal_change_deg);
+        size_t i = 0;
+        for (const LidOpening& eye : regular.eyes)
+            for (const std::vector<int>* margin : {&eye.upper, &eye.lower}) {
+                const BorderSmoothness after = border_smoothness(regular.V, regular.UV, *margin);
+                char buf[256];
+                std::snprintf(buf, sizeof buf,
+                              "%s %s margin smoothed: largest turn %.0f -> %.0f degrees; node off the smooth fit "
+                              "through its neighbours %.2f -> %.2f mm (3D), %.2f -> %.2f mm (u, v)",
+                              eye.name.c_str(), margin == &eye.upper ? "upper" : "lower", before[i].turn_deg,
+                              after.turn_deg, before[i].deviation_mm, after.deviation_mm, before[i].deviation_uv_mm,
+                              after.deviation_uv_mm);
+                progress.info(buf);
+                ++i;
+            }
+        char buf[128];
+        std::snprintf(buf, sizeof buf, "eye borders: %d margin nodes moved, at most %.2f mm in (u, v) (%d sweeps)",
+                      sr.moved, sr.max_move_mm, sr.sweeps);
+        progress.info(buf);
+    }
     progress.advance(1);
     // Property maps (over the ray grid, so they can steer the decimation).
     const TissueElasticity table = load_tissue_elasticity(options.elasticity_file);
@@ -134,9 +166,6 @@ HeadModel build_head_model(const RangeImage& range, const HeadModelOptions& opti
     Eigen::VectorXd importance = surface_importance(regular, range);
     for (Eigen::Index i = 0; i < importance.size(); ++i)
         if (maps.rigid(regular.ray(i, 0), regular.ray(i, 1)) >= 0.5) importance(i) = 0;
-    DecimateOptions dopt;
-    dopt.target_nodes = options.target_nodes;
-    dopt.feature_weight = options.feature_weight;
     DecimateReport face_report;
     const SurfaceMesh face = decimate_surface(regular, importance, dopt, progress, {}, &face_report);
     // The back of the head: the rest of the circle, thinned to the cost of the face's

@@ -19,6 +19,7 @@
 #include "write/mimik_writer.hpp"
 #include "muscles/jaw_rotation.hpp"
 #include "muscles/template_frame.hpp"
+#include "surface/smooth_opening_borders.hpp"
 #include "tissue/build_head_model.hpp"
 
 #include "acquire/volume/head_phantom.hpp"
@@ -551,6 +552,77 @@ void check_tongue(const HeadModel& head, const ExpressionBake& b, const Eigen::M
         CHECK(field(MIMIK_FIELD_ACTION_UNIT, still).values.middleRows(ns + first, count).cwiseAbs().maxCoeff() == 0.0f);
 }
 
+// The eye openings' borders at rest (surface/smooth_opening_borders.hpp): every
+// margin node within a quarter of a ray row of the smooth fit through its
+// neighbours in (u, v) (a step of one row on the grid leaves a node a third of
+// a row off it, the grid's stair corner more), printed with the largest turn
+// and the 3D figure;
+// no triangle turned over: positive (u, v) area, and a 3D normal on the outer
+// side of the scan's ray (u = r_ref theta: the ray's direction (sin, 0, cos)),
+// as every triangle of ray hits counter-clockwise in (u, v) has.
+void check_eye_borders(const HeadModel& head) {
+    // The row spacing: the smallest step in v between the nodes off the margins
+    // (grid nodes, v = y0 + row dy).
+    std::vector<uint8_t> margin(size_t(head.V.rows()), 0);
+    for (const LidOpening& eye : head.eyes)
+        for (const std::vector<int>* m : {&eye.upper, &eye.lower})
+            for (int v : *m) margin[size_t(v)] = 1;
+    std::vector<double> vs;
+    for (int i = 0; i < head.face_nodes; ++i)
+        if (!margin[size_t(i)]) vs.push_back(head.UV(i, 1));
+    std::sort(vs.begin(), vs.end());
+    double dy = 0;
+    for (size_t i = 1; i < vs.size(); ++i)
+        if (vs[i] - vs[i - 1] > 1e-6 && (dy == 0 || vs[i] - vs[i - 1] < dy)) dy = vs[i] - vs[i - 1];
+    REQUIRE(dy > 0);
+    for (const LidOpening& eye : head.eyes)
+        for (const std::vector<int>* m : {&eye.upper, &eye.lower}) {
+            const BorderSmoothness b = border_smoothness(head.V, head.UV, *m);
+            std::printf("  %s %s margin: %zu nodes, largest turn %.1f deg, node off the smooth fit through its "
+                        "neighbours at most %.2f mm (%.2f mm in (u, v); row %.2f mm)\n",
+                        eye.name.c_str(), m == &eye.upper ? "upper" : "lower", m->size(), b.turn_deg, b.deviation_mm,
+                        b.deviation_uv_mm, dy);
+            CAPTURE(eye.name);
+            CHECK(b.deviation_uv_mm < dy / 4);
+        }
+    int turned = 0;
+    for (Eigen::Index t = 0; t < head.F.rows(); ++t) {
+        const Eigen::Vector3d a = head.V.row(head.F(t, 0)).transpose(), b = head.V.row(head.F(t, 1)).transpose(),
+                              c = head.V.row(head.F(t, 2)).transpose();
+        const Eigen::Vector2d p = head.UV.row(head.F(t, 0)).transpose(), q = head.UV.row(head.F(t, 1)).transpose(),
+                              r = head.UV.row(head.F(t, 2)).transpose();
+        const double uv_area = (q - p).x() * (r - p).y() - (q - p).y() * (r - p).x();
+        const double theta = (p.x() + q.x() + r.x()) / (3 * head.r_ref);
+        const Eigen::Vector3d ray(std::sin(theta), 0, std::cos(theta));
+        if (!(uv_area > 0) || !((b - a).cross(c - a).dot(ray) > 0)) ++turned;
+    }
+    std::printf("  rest: %d of %ld triangles turned over\n", turned, long(head.F.rows()));
+    CHECK(turned == 0);
+}
+
+// The lids' boundary motions (bake/eyelid_fields.hpp: the closures and the
+// gaze units) are driven by the margins alone: a node off the margins moving
+// further than the margins' largest motion is an element that gave way (the
+// symptom of a sliver at a margin: 94 mm on james).
+void check_lid_fields(const HeadModel& head, const ExpressionBake& b) {
+    std::vector<uint8_t> margin(size_t(head.V.rows()), 0);
+    for (const LidOpening& eye : head.eyes)
+        for (const std::vector<int>* m : {&eye.upper, &eye.lower})
+            for (int v : *m) margin[size_t(v)] = 1;
+    auto check = [&](const std::string& name, const Eigen::MatrixXd& f) {
+        double on = 0, off = 0;
+        for (Eigen::Index i = 0; i < f.rows(); ++i) {
+            double& largest = margin[size_t(i)] ? on : off;
+            largest = std::max(largest, f.row(i).norm());
+        }
+        std::printf("  %s: margins move up to %.2f mm, the rest up to %.2f mm\n", name.c_str(), on, off);
+        CAPTURE(name);
+        CHECK(off <= on);
+    };
+    for (size_t i = 0; i < b.lid_fields.size(); ++i) check(b.lid_names[i], b.lid_fields[i]);
+    for (size_t i = 0; i < b.gaze_fields.size(); ++i) check(b.gaze_names[i], b.gaze_fields[i]);
+}
+
 ExpressionBake bake_and_check(const HeadModel& head, double min_corner_mm, double max_corner_mm,
                               double min_chin_follow = 0.8, double max_lid_travel_mm = 0) {
     const auto t0 = std::chrono::steady_clock::now();
@@ -574,6 +646,8 @@ ExpressionBake bake_and_check(const HeadModel& head, double min_corner_mm, doubl
         for (int i = 0; i < f.rows(); ++i)
             if (head.rigid[size_t(i)] && head.bone(i) != 2 && !lid[size_t(i)]) rigid = std::max(rigid, f.row(i).norm());
     CHECK(rigid == 0.0);
+    check_eye_borders(head);
+    check_lid_fields(head, b);
     const Eigen::Matrix3d axes = make_template_frame(head.landmarks, head.source).axes;
     test::check_emotion_directions(head, b, axes, min_corner_mm, max_corner_mm);
     check_measured_motion(head, b, min_chin_follow, max_lid_travel_mm);
@@ -615,11 +689,11 @@ TEST_CASE("heads: the ICT-FaceKit head, not calibrated on") {
     }
     // Regression bounds, not aims (docs/muscles.md, not right yet): the chin
     // follows 77 % (its whole neck, held by the skull, pulls the chin's skin
-    // back); the lids meet, but the upper one travels 11.9 / 12.2 mm against
+    // back); the lids meet, but the upper one travels 12.1 / 12.1 mm against
     // Jorge's 6.9 .. 11.3: this head's fissure is a hole onto its eye sockets,
-    // 11.9 / 12.4 mm between its margins (the hole's border) on the 1.5 mm ray
-    // grid (its detected landmarks' contours: 10.0 mm; both printed), and
-    // closing spans it.
+    // 12.1 / 12.1 mm between its margins (the hole's border, smoothed on the
+    // 1.5 mm ray grid; its detected landmarks' contours: 11.3 / 11.4 mm; both
+    // printed), and closing spans it.
     const ExpressionBake b = bake_and_check(head, 3.0, 15.0, 0.75, 12.5);
     // The fissure between the landmarks' contours (iBUG 37/38 over 41/40 and
     // 43/44 over 47/46), for the lid gap at rest printed above.

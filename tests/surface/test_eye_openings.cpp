@@ -212,3 +212,104 @@ TEST_SUITE("eye_openings") {
         CHECK(breaks == 0);
     }
 }
+
+#include "surface/mesh_geometry.hpp"
+#include "surface/smooth_opening_borders.hpp"
+
+namespace {
+
+// An almond 20 columns wide (31 mm on the 90 mm sphere at 1 degree) drawn on
+// the synthetic head's skin: canthi on rows 30 and 30.4, the upper contour 4.1
+// and 3.6 rows above, the lower 2.2 and 2.6 below, so both margins cross
+// several rows and the opening's border is a stair on the 1.5 mm grid.
+RangeImage almond_head() {
+    RangeImage r = eye_head();
+    mimik::test::SphereSpec spec;
+    const int c0 = 160;
+    auto at = [&](double row, double col) {
+        const double th = r.theta0 + col * r.dtheta, y = r.y0 + row * r.dy;
+        const double rad = mimik::test::ray_radius(spec.skin_mm, y);
+        return Eigen::Vector3d(r.axis_x + rad * std::sin(th), y, r.axis_z + rad * std::cos(th));
+    };
+    r.landmarks["ibug_36"] = at(30, c0);
+    r.landmarks["ibug_37"] = at(34.1, c0 + 7);
+    r.landmarks["ibug_38"] = at(33.6, c0 + 13);
+    r.landmarks["ibug_39"] = at(30.4, c0 + 20);
+    r.landmarks["ibug_40"] = at(27.8, c0 + 13);
+    r.landmarks["ibug_41"] = at(27.4, c0 + 7);
+    return r;
+}
+
+}  // namespace
+
+TEST_SUITE("eye_openings") {
+    // The border of an opening on the ray grid steps by whole rows; smoothed,
+    // every margin node lies near the middle of its neighbours, and no triangle
+    // is turned over, thinner than the decimation allows, or off the skin.
+    TEST_CASE("smooth_opening_borders: a stepped almond's margins become smooth curves on the skin") {
+        const RangeImage r = almond_head();
+        const std::vector<GridOpening> o = eye_openings(r);
+        REQUIRE(o.size() == 1);
+        RegularMeshOptions opt;
+        opt.theta_min_deg = -60;
+        opt.theta_max_deg = 60;
+        opt.openings = o;
+        SurfaceMesh m = regular_mesh(r, opt);
+        REQUIRE(m.eyes.size() == 1);
+        const double dy = r.dy, du = m.r_ref * r.dtheta;  // the grid cell (mm)
+        const SurfaceMesh grid = m;
+        const BorderSmoothingReport rep = smooth_opening_borders(m, r, o, 15, 35);
+        MESSAGE("moved " << rep.moved << " nodes, at most " << rep.max_move_mm << " mm, " << rep.sweeps << " sweeps");
+        for (const std::vector<int>* margin : {&m.eyes[0].upper, &m.eyes[0].lower}) {
+            const BorderSmoothness b = border_smoothness(grid.V, grid.UV, *margin);
+            const BorderSmoothness a = border_smoothness(m.V, m.UV, *margin);
+            MESSAGE((margin == &m.eyes[0].upper ? "upper" : "lower") << ": turn " << b.turn_deg << " -> " << a.turn_deg
+                                                                      << " deg, off the middle " << b.deviation_mm
+                                                                      << " -> " << a.deviation_mm << " mm (3D), "
+                                                                      << b.deviation_uv_mm << " -> " << a.deviation_uv_mm
+                                                                      << " mm (u, v)");
+            // The grid's border turns by at least a one-row step's chamfer,
+            // atan(dy / du), and a step of one row leaves a node at least a third of a
+            // row off the cubic through its neighbours (on evenly spaced nodes:
+            // (-0 + 4 * 0 + 4 * 1 - 2) / 6 rows at the chamfer's foot); smoothed, no
+            // node is off by half that.
+            CHECK(b.turn_deg >= std::atan(dy / du) * 180 / M_PI - 1e-9);
+            CHECK(b.deviation_uv_mm >= dy / 3);
+            CHECK(a.deviation_uv_mm < dy / 6);
+            CHECK(a.turn_deg < b.turn_deg);
+        }
+        CHECK(rep.moved > 0);
+        // The margins come onto the opening's curve (the lid margins the
+        // landmarks draw), from the first skin ray beyond it: in rows, at the
+        // node's column (interpolated between the opening's columns).
+        auto off_curve = [&](const SurfaceMesh& mesh, const std::vector<int>& margin, bool upper) {
+            double worst = 0;
+            for (size_t k = 1; k + 1 < margin.size(); ++k) {
+                const int v = margin[k];
+                const double row = mesh.ray(v, 0) + (mesh.UV(v, 1) - grid.UV(v, 1)) / dy;
+                const double col = mesh.ray(v, 1) + (mesh.UV(v, 0) - grid.UV(v, 0)) / du - o[0].first_col;
+                const int k0 = std::clamp(int(std::floor(col)), 0, int(o[0].upper.size()) - 2);
+                const std::vector<double>& curve = upper ? o[0].upper : o[0].lower;
+                const double at = curve[size_t(k0)] + (col - k0) * (curve[size_t(k0 + 1)] - curve[size_t(k0)]);
+                worst = std::max(worst, std::abs(row - at));
+            }
+            return worst;
+        };
+        for (bool upper : {true, false}) {
+            const std::vector<int>& margin = upper ? m.eyes[0].upper : m.eyes[0].lower;
+            const double before = off_curve(grid, margin, upper), after = off_curve(m, margin, upper);
+            MESSAGE((upper ? "upper" : "lower") << " margin off the opening's curve: " << before << " -> " << after << " rows");
+            CHECK(after < before);
+            CHECK(after < 0.5);
+        }
+        const UvQuality q = uv_triangle_quality(m.UV, m.F);
+        CHECK(q.non_positive == 0);
+        CHECK(q.min_angle_deg >= std::min(15.0, uv_triangle_quality(grid.UV, grid.F).min_angle_deg) - 1e-9);
+        for (Eigen::Index v = 0; v < m.V.rows(); ++v) {
+            // on the skin sphere's grid surface: inside the sphere, within a cell's sagitta
+            const double rho = (m.V.row(v) - Eigen::RowVector3d(r.axis_x, 0, r.axis_z)).norm();
+            CHECK(rho <= 90 + 1e-9);
+            CHECK(rho >= 90 - (dy * dy + du * du) / (8 * 90) - 1e-9);
+        }
+    }
+}
