@@ -44,6 +44,8 @@ TEST_SUITE("eye_openings") {
 }
 
 #include "surface/lip_contact_cut.hpp"
+#include <array>
+#include <string>
 #include "synthetic_range_image.hpp"
 
 namespace {
@@ -51,6 +53,18 @@ namespace {
 // A right eye drawn on the skin sphere of the synthetic head: canthi on row 30
 // at columns c0 and c0 + 10, the upper contour on row 32.2, the lower on 28.3
 // (rows strictly between are the opening: 29..32).
+// The right eye's six contour landmarks (iBUG 36-41) on the skin sphere, each
+// at (row, column offset from c0) of the ray grid.
+void draw_right_eye(RangeImage& r, int c0, const std::array<std::array<double, 2>, 6>& at_row_col) {
+    const mimik::test::SphereSpec spec;
+    for (int k = 0; k < 6; ++k) {
+        const double th = r.theta0 + (c0 + at_row_col[size_t(k)][1]) * r.dtheta, y = r.y0 + at_row_col[size_t(k)][0] * r.dy;
+        const double rad = mimik::test::ray_radius(spec.skin_mm, y);
+        r.landmarks["ibug_" + std::to_string(36 + k)] =
+            Eigen::Vector3d(r.axis_x + rad * std::sin(th), y, r.axis_z + rad * std::cos(th));
+    }
+}
+
 RangeImage eye_head() {
     mimik::test::SphereSpec spec;
     spec.dy = 1.5;
@@ -58,18 +72,7 @@ RangeImage eye_head() {
     spec.y_min = -45;
     spec.y_max = 75;
     RangeImage r = mimik::test::sphere_in_sphere(spec);
-    const int c0 = 170;
-    auto at = [&](double row, double col) {
-        const double th = r.theta0 + col * r.dtheta, y = r.y0 + row * r.dy;
-        const double rad = mimik::test::ray_radius(spec.skin_mm, y);
-        return Eigen::Vector3d(r.axis_x + rad * std::sin(th), y, r.axis_z + rad * std::cos(th));
-    };
-    r.landmarks["ibug_36"] = at(30, c0);
-    r.landmarks["ibug_37"] = at(32.2, c0 + 3);
-    r.landmarks["ibug_38"] = at(32.2, c0 + 7);
-    r.landmarks["ibug_39"] = at(30, c0 + 10);
-    r.landmarks["ibug_40"] = at(28.3, c0 + 7);
-    r.landmarks["ibug_41"] = at(28.3, c0 + 3);
+    draw_right_eye(r, 170, {{{30, 0}, {32.2, 3}, {32.2, 7}, {30, 10}, {28.3, 7}, {28.3, 3}}});
     return r;
 }
 
@@ -224,19 +227,7 @@ namespace {
 // several rows and the opening's border is a stair on the 1.5 mm grid.
 RangeImage almond_head() {
     RangeImage r = eye_head();
-    mimik::test::SphereSpec spec;
-    const int c0 = 160;
-    auto at = [&](double row, double col) {
-        const double th = r.theta0 + col * r.dtheta, y = r.y0 + row * r.dy;
-        const double rad = mimik::test::ray_radius(spec.skin_mm, y);
-        return Eigen::Vector3d(r.axis_x + rad * std::sin(th), y, r.axis_z + rad * std::cos(th));
-    };
-    r.landmarks["ibug_36"] = at(30, c0);
-    r.landmarks["ibug_37"] = at(34.1, c0 + 7);
-    r.landmarks["ibug_38"] = at(33.6, c0 + 13);
-    r.landmarks["ibug_39"] = at(30.4, c0 + 20);
-    r.landmarks["ibug_40"] = at(27.8, c0 + 13);
-    r.landmarks["ibug_41"] = at(27.4, c0 + 7);
+    draw_right_eye(r, 160, {{{30, 0}, {34.1, 7}, {33.6, 13}, {30.4, 20}, {27.8, 13}, {27.4, 7}}});
     return r;
 }
 
