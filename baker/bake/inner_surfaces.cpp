@@ -1,12 +1,15 @@
 #include "bake/inner_surfaces.hpp"
 
 #include "muscles/template_frame.hpp"
+#include "surface/mesh_geometry.hpp"
 
 #include <Eigen/Geometry>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
+#include <map>
 #include <vector>
 
 namespace mimik {
@@ -62,6 +65,88 @@ struct Builder {
         F.push_back({a, b, c});
     }
 };
+
+// The crown's rims (InnerSurfaces, the crown): the skin's borders round the top
+// of the head, each in the order of its edges. The seam's two copies of a node
+// count as one (tied across the wrap-around, they border no opening), so the
+// borders are the openings', the neck's, the crown's and those of holes of a
+// few cells; a crown rim is a loop whose nodes all lie above the highest brow
+// landmark and which goes once round the cylinder of the range scan (its
+// chart angle u / r_ref turns by 2 pi), ordered counter-clockwise seen from
+// above. Each rim node is given as the copies of its position (one, or the
+// seam's two).
+std::vector<std::vector<std::vector<int>>> crown_rims(const HeadModel& head, const Eigen::Vector3d& up) {
+    double brow_top = -std::numeric_limits<double>::infinity();
+    for (const auto& [name, p] : head.landmarks)
+        if (name.rfind("brow", 0) == 0) brow_top = std::max(brow_top, up.dot(p));
+    const Eigen::Index n = head.V.rows();
+    if (!std::isfinite(brow_top) || n == 0) return {};
+    std::vector<int> rep(static_cast<size_t>(n));
+    for (Eigen::Index v = 0; v < n; ++v) rep[size_t(v)] = int(v);
+    std::vector<std::vector<int>> copies(static_cast<size_t>(n));
+    for (const auto& [a, c] : head.seam) rep[size_t(std::max(a, c))] = std::min(a, c);
+    for (Eigen::Index v = 0; v < n; ++v) copies[size_t(rep[size_t(v)])].push_back(int(v));
+    std::map<std::pair<int, int>, int> uses;
+    for (Eigen::Index f = 0; f < head.F.rows(); ++f)
+        for (int k = 0; k < 3; ++k) {
+            const int a = rep[size_t(head.F(f, k))], c = rep[size_t(head.F(f, (k + 1) % 3))];
+            if (a != c) ++uses[{std::min(a, c), std::max(a, c)}];
+        }
+    std::vector<std::vector<int>> next(static_cast<size_t>(n));
+    for (const auto& [e, count] : uses)
+        if (count == 1) {
+            next[size_t(e.first)].push_back(e.second);
+            next[size_t(e.second)].push_back(e.first);
+        }
+    std::vector<uint8_t> seen(static_cast<size_t>(n), 0);
+    std::vector<std::vector<std::vector<int>>> rims;
+    for (Eigen::Index v0 = 0; v0 < n; ++v0) {
+        if (seen[size_t(v0)] || next[size_t(v0)].size() != 2) continue;
+        std::vector<int> loop = {int(v0)};
+        seen[size_t(v0)] = 1;
+        int prev = int(v0), cur = next[size_t(v0)][0];
+        bool closed = false;
+        while (true) {
+            if (cur == int(v0)) {
+                closed = true;
+                break;
+            }
+            if (seen[size_t(cur)] || next[size_t(cur)].size() != 2) break;  // not a simple loop
+            seen[size_t(cur)] = 1;
+            loop.push_back(cur);
+            const int nxt = next[size_t(cur)][0] == prev ? next[size_t(cur)][1] : next[size_t(cur)][0];
+            prev = cur;
+            cur = nxt;
+        }
+        if (!closed || loop.size() < 3) continue;
+        bool above = true;
+        for (int v : loop) above = above && up.dot(head.V.row(v).transpose()) > brow_top;
+        if (!above) continue;
+        // It goes once round the cylinder: the chart's angle theta = u / r_ref
+        // turns by 2 pi along it (a hole in the scalp turns by none).
+        double turn = 0;
+        for (size_t k = 0; k < loop.size(); ++k)
+            turn += std::remainder((head.UV(loop[(k + 1) % loop.size()], 0) - head.UV(loop[k], 0)) / head.r_ref,
+                                   2 * M_PI);
+        if (std::abs(std::abs(turn) - 2 * M_PI) > M_PI) continue;
+        // Counter-clockwise about up through its centroid (the cap's order).
+        Eigen::Vector3d c = Eigen::Vector3d::Zero();
+        for (int v : loop) c += head.V.row(v).transpose();
+        c /= double(loop.size());
+        const Eigen::Vector3d e1 = up.unitOrthogonal(), e2 = up.cross(e1);
+        double about_up = 0;
+        for (size_t k = 0; k < loop.size(); ++k) {
+            const Eigen::Vector3d d0 = head.V.row(loop[k]).transpose() - c;
+            const Eigen::Vector3d d1 = head.V.row(loop[(k + 1) % loop.size()]).transpose() - c;
+            about_up += std::remainder(std::atan2(d1.dot(e2), d1.dot(e1)) - std::atan2(d0.dot(e2), d0.dot(e1)), 2 * M_PI);
+        }
+        if (about_up < 0) std::reverse(loop.begin(), loop.end());
+        std::vector<std::vector<int>> rim;
+        for (int v : loop) rim.push_back(copies[size_t(v)]);
+        rims.push_back(rim);
+    }
+    return rims;
+}
 
 }  // namespace
 
@@ -420,6 +505,185 @@ InnerSurfaces inner_surfaces(const HeadModel& head, const TongueShow& show) {
         }
     }
     out.eyeball_vertices = int(b.V.size()) - out.pocket_vertices - out.teeth_vertices - out.tongue_vertices;
+
+    // A cap over each of crown_rims: a spherical cap meeting the scalp along
+    // the rim with the scalp's own slope. With alpha the mean angle of the
+    // skin's tangent at the rim above the horizontal (rising toward the axis,
+    // from the rim nodes' normals) and a the rim's mean distance from the up
+    // axis through its centroid c, the cap of a sphere through a circle of
+    // radius a with that slope there rises h = a tan(alpha / 2) above c. Rim
+    // node k (a_k off the axis at the angle phi_k, z_k above c) goes to the
+    // pole along
+    //   x(t) = c + r(t) (cos phi(t) e1 + sin phi(t) e2) + (z_k + (h - z_k) f(t)) up,
+    //   r(t) = a_k(t) sin(alpha (1 - t)) / sin(alpha),
+    //   phi(0) = phi_k, phi(t > 0) = psi_k,
+    //   f(t) = (cos(alpha (1 - t)) - cos alpha) / (1 - cos alpha),    t in [0, 1],
+    // psi_k the rim's own angles made increasing: each step back along the rim
+    // (a rim on the back's last, grazing row zigzags by a degree or two) counts
+    // forward, and the whole is scaled to one turn. Where the rim turns one way
+    // psi_k = phi_k up to that scale; the rings inside the rim are then its
+    // shape scaled toward the pole without the zigzag's folds. a_k(t) is a_k
+    // smoothed along the ring once per ring inward (weights 1 2 1, a step of
+    // the heat equation), so that a notch in the rim (a few nodes that reach
+    // in or out) fades on its way to the pole instead of a fan of slivers that
+    // meet there. Rings about one rim edge apart, each keeping every s-th rim
+    // node (below). A vertex at t moves as 1 - t of its rim node plus t
+    // of the rim's mean (on every head so far the rim lies on the rigid back,
+    // which no field moves) and takes its rim node's texture coordinates (the
+    // scalp's colour drawn to the pole); where the rim crosses the cylinder's
+    // seam each side takes the seam copy on its side.
+    {
+        const Eigen::Vector3d up =
+            make_template_frame(head.landmarks, head.source.empty() ? "head model" : head.source).axes.col(1);
+        const std::vector<std::vector<std::vector<int>>> rims = crown_rims(head, up);
+        const Eigen::MatrixXd N = rims.empty() ? Eigen::MatrixXd() : vertex_normals(head.V, head.F);
+        const int first = int(b.V.size());
+        for (const std::vector<std::vector<int>>& rim : rims) {
+            const size_t m = rim.size();
+            Eigen::Vector3d c = Eigen::Vector3d::Zero();
+            for (const std::vector<int>& r : rim) c += head.V.row(r[0]).transpose();
+            c /= double(m);
+            const Eigen::Vector3d e1 = up.unitOrthogonal(), e2 = up.cross(e1);
+            double a = 0, alpha = 0, length = 0;
+            std::vector<double> ak(m), zk(m), phik(m), arc(m, 0.0);
+            for (size_t k = 0; k < m; ++k) {
+                const Eigen::Vector3d d = head.V.row(rim[k][0]).transpose() - c;
+                zk[k] = d.dot(up);
+                ak[k] = std::hypot(d.dot(e1), d.dot(e2));
+                phik[k] = std::atan2(d.dot(e2), d.dot(e1));
+                if (k) phik[k] = phik[k - 1] + std::remainder(phik[k] - phik[k - 1], 2 * M_PI);  // unwrapped
+                Eigen::Vector3d nk = Eigen::Vector3d::Zero();
+                for (int v : rim[k]) nk += N.row(v).transpose();
+                const Eigen::Vector3d radial = (d - zk[k] * up).normalized();
+                alpha += 0.5 * M_PI - std::atan2(nk.dot(up), nk.dot(radial));
+                a += ak[k];
+                const double edge = (head.V.row(rim[(k + 1) % m][0]) - head.V.row(rim[k][0])).norm();
+                length += edge;
+                if (k + 1 < m) arc[k + 1] = arc[k] + edge;
+            }
+            a /= double(m);
+            alpha /= double(m);
+            // psi_k: the rim's angle with its steps back turned forward, scaled
+            // to one turn and shifted to the rim's mean angle.
+            std::vector<double> swept(m, 0.0);
+            for (size_t k = 1; k < m; ++k) swept[k] = swept[k - 1] + std::abs(phik[k] - phik[k - 1]);
+            const double turn =
+                swept[m - 1] + std::abs(std::remainder(phik[0] - phik[m - 1], 2 * M_PI));
+            std::vector<double> psi(m);
+            double shift = 0;
+            for (size_t k = 0; k < m; ++k) shift += phik[k] - 2 * M_PI * swept[k] / turn;
+            shift /= double(m);
+            for (size_t k = 0; k < m; ++k) psi[k] = shift + 2 * M_PI * swept[k] / turn;
+            if (!(alpha > 0 && alpha < 0.5 * M_PI && a > 0 && length > 0 && turn > 0)) continue;
+            const double h = a * std::tan(0.5 * alpha), R = a / std::sin(alpha);
+            const int rings = std::max(2, int(std::ceil(R * alpha / (length / double(m)))));
+            {
+                const Eigen::Vector3d pole = c + h * up;
+                // ring_a[j][k]: ring j's distance of node k from the axis before the
+                // profile's shrink, the rim's a_k smoothed once per ring (1 2 1).
+                std::vector<std::vector<double>> ring_a(size_t(rings) + 1, ak);
+                for (int j = 1; j <= rings; ++j)
+                    for (size_t k = 0; k < m; ++k)
+                        ring_a[size_t(j)][k] = 0.25 * (ring_a[size_t(j) - 1][(k + m - 1) % m] +
+                                                       2 * ring_a[size_t(j) - 1][k] + ring_a[size_t(j) - 1][(k + 1) % m]);
+                auto point = [&](size_t k, int j) {
+                    const double t = double(j) / rings;
+                    const double r = ring_a[size_t(j)][k] * std::sin(alpha * (1 - t)) / std::sin(alpha);
+                    const double phi = t > 0 ? psi[k] : phik[k];
+                    const double f = (std::cos(alpha * (1 - t)) - std::cos(alpha)) / (1 - std::cos(alpha));
+                    return Eigen::Vector3d(c + r * (std::cos(phi) * e1 + std::sin(phi) * e2) + (zk[k] + (h - zk[k]) * f) * up);
+                };
+                // The copy of rim node k whose texture lies on the side of rim node k2.
+                auto copy_toward = [&](size_t k, size_t k2) {
+                    int bestv = rim[k][0];
+                    for (int v : rim[k])
+                        if (std::abs(out.skin_TC(v, 0) - out.skin_TC(rim[k2][0], 0)) <
+                            std::abs(out.skin_TC(bestv, 0) - out.skin_TC(rim[k2][0], 0)))
+                            bestv = v;
+                    return bestv;
+                };
+                std::map<std::pair<int, int>, int> made;  // (ring, rim copy) -> vertex
+                auto vertex = [&](int j, size_t k, int copy) {
+                    const auto key = std::make_pair(j, copy);
+                    const auto it = made.find(key);
+                    if (it != made.end()) return it->second;
+                    const double t = double(j) / rings;
+                    const Eigen::Vector3d at = j == 0       ? Eigen::Vector3d(head.V.row(copy).transpose())  // the rim node
+                                               : j == rings ? pole
+                                                            : point(k, j);
+                    const int v = b.add(at, out.skin_TC.row(copy).transpose());
+                    if (t < 1) b.follow.emplace_back(v, rim[k][0], 1 - t);
+                    if (t > 0)
+                        for (const std::vector<int>& r : rim) b.follow.emplace_back(v, r[0], t / double(m));
+                    made[key] = v;
+                    return v;
+                };
+                // Ring j keeps every s_j-th rim node, s_j the largest power of two
+                // up to the ring's shrink a / a(t) (at least three nodes), so
+                // that its triangles stay as wide as the rim's edges instead of
+                // narrowing to slivers at the pole; the rings' nodes nest.
+                std::vector<std::vector<size_t>> kept(static_cast<size_t>(rings));
+                for (int jr = 0; jr < rings; ++jr) {
+                    const double shrink = std::sin(alpha) / std::sin(alpha * (1 - double(jr) / rings));
+                    size_t step = 1;
+                    while (2 * step <= shrink && m / (2 * step) >= 3) step *= 2;
+                    for (size_t k = 0; k < m; k += step) kept[size_t(jr)].push_back(k);
+                }
+                // A triangle of ring nodes (ring, rim index), each taking the copy
+                // of its rim node whose texture lies nearest the first's. The
+                // corners are given counter-clockwise seen from above (the rim's
+                // order, inward), so the cap faces out and walks each rim edge
+                // the other way from the skin below it, however steep a notch
+                // in the rim stands.
+                auto triangle = [&](std::array<std::pair<int, size_t>, 3> corner, size_t toward) {
+                    const double u = out.skin_TC(copy_toward(corner[0].second, toward), 0);
+                    std::array<int, 3> v{};
+                    for (size_t q = 0; q < 3; ++q) {
+                        int best = rim[corner[q].second][0];
+                        for (int c2 : rim[corner[q].second])
+                            if (std::abs(out.skin_TC(c2, 0) - u) < std::abs(out.skin_TC(best, 0) - u)) best = c2;
+                        v[q] = vertex(corner[q].first, corner[q].second, best);
+                    }
+                    b.F.push_back({v[0], v[1], v[2]});
+                };
+                for (int jr = 0; jr < rings; ++jr) {
+                    const std::vector<size_t>& A = kept[size_t(jr)];
+                    if (jr + 1 == rings) {
+                        for (size_t q = 0; q < A.size(); ++q) {
+                            const size_t a0 = A[q], a1 = A[(q + 1) % A.size()];
+                            triangle({{{jr, a0}, {jr, a1}, {rings, a0}}}, a1);
+                        }
+                        continue;
+                    }
+                    // The strip to the next ring (whose nodes are some of these),
+                    // stitched by the shorter diagonal: from a_i and b_q, either
+                    // (a_i, a_i+1, b_q) or (a_i, b_q+1, b_q), whichever new edge
+                    // is shorter, once round.
+                    const std::vector<size_t>& B = kept[size_t(jr) + 1];
+                    auto pos = [&](int ring, size_t k) {
+                        return ring == 0 ? Eigen::Vector3d(head.V.row(rim[k][0]).transpose()) : point(k, ring);
+                    };
+                    size_t qa = 0, qb = 0;  // A[0] = B[0] = rim node 0
+                    while (qa < A.size() || qb < B.size()) {
+                        const size_t a0 = A[qa % A.size()], a1 = A[(qa + 1) % A.size()];
+                        const size_t b0 = B[qb % B.size()], b1 = B[(qb + 1) % B.size()];
+                        const bool advance_a =
+                            qb == B.size() ||
+                            (qa < A.size() && (pos(jr, a1) - pos(jr + 1, b0)).squaredNorm() <=
+                                                  (pos(jr, a0) - pos(jr + 1, b1)).squaredNorm());
+                        if (advance_a) {
+                            triangle({{{jr, a0}, {jr, a1}, {jr + 1, b0}}}, a1);
+                            ++qa;
+                        } else {
+                            triangle({{{jr, a0}, {jr + 1, b1}, {jr + 1, b0}}}, b1);
+                            ++qb;
+                        }
+                    }
+                }
+            }
+        }
+        out.crown_vertices = int(b.V.size()) - first;
+    }
     out.V.resize(Eigen::Index(b.V.size()), 3);
     out.TC.resize(Eigen::Index(b.V.size()), 2);
     for (size_t i = 0; i < b.V.size(); ++i) {

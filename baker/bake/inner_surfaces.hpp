@@ -28,6 +28,12 @@
 // half with the lower lip. Its texture coordinates point at a block of the
 // cavity's colour appended to the texture.
 //
+// The crown: a range scan's horizontal rays graze the top of the head, and the
+// skin ends at the highest row whose rays all have skin (surface/range_grid
+// trim_crown), in one ring round the cylinder. A spherical cap over that ring,
+// meeting the scalp at its mean slope there, closes it (inner_surfaces.cpp:
+// crown_rims and the cap's formula); rigid, in the rim's colours.
+//
 // The eyeballs: a spherical cap of HeadModel::eyes' radius about its centre,
 // facing the opening, reaching 20 degrees past the margins (under the lids as
 // far as a lid raise uncovers), textured by the head's texture map (the scanned
@@ -62,8 +68,8 @@ struct InnerSurfaces {
     // displacement out of the mouth in the mandible's rest frame (the asset adds
     // it to the mandible's own motion); zero elsewhere, empty without a show.
     Eigen::MatrixXd tongue_out;
-    // in this order: the pocket, the teeth, the tongue, the eyeballs
-    int pocket_vertices = 0, teeth_vertices = 0, tongue_vertices = 0, eyeball_vertices = 0;
+    // in this order: the pocket, the teeth, the tongue, the eyeballs, the crown's cap
+    int pocket_vertices = 0, teeth_vertices = 0, tongue_vertices = 0, eyeball_vertices = 0, crown_vertices = 0;
 };
 
 // Cavity colour of the pocket (RGB 0..255).

@@ -375,9 +375,11 @@ MimikAsset to_asset(const HeadModel& head, const ExpressionBake& b, const AssetO
     meta["inner_surfaces"] = {{"first_vertex", ns}, {"pocket_vertices", inner.pocket_vertices},
                               {"teeth_vertices", inner.teeth_vertices},
                               {"tongue_vertices", inner.tongue_vertices}, {"eyeball_vertices", inner.eyeball_vertices},
+                              {"crown_vertices", inner.crown_vertices},
                               {"note", "vertices after the skin's: the mouth's pocket (moves with the lips), the teeth "
                                        "(the upper still, the lower with the mandible), the tongue (with the "
-                                       "mandible) and the eyeballs (rigid); not part of the FEM"}};
+                                       "mandible), the eyeballs (rigid) and the cap over the crown's border "
+                                       "(with its rim); not part of the FEM"}};
     a.metadata_json = meta.dump();
     return a;
 }

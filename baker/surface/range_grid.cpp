@@ -75,6 +75,26 @@ int trim_neck_border(const RangeImage& range, std::vector<uint8_t>& left_out) {
     return trimmed;
 }
 
+int trim_crown(const RangeImage& range, std::vector<uint8_t>& left_out) {
+    if (!covers_full_circle(range)) return 0;
+    const int R = range.rows, C = range.cols;
+    int top = -1;
+    for (int r = R - 1; r >= 0 && top < 0; --r) {
+        bool whole = true;
+        for (int c = 0; c < C && whole; ++c) whole = skin_ray(range, left_out, r, c);
+        if (whole) top = r;
+    }
+    if (top < 0) return 0;
+    int trimmed = 0;
+    for (int r = top + 1; r < R; ++r)
+        for (int c = 0; c < C; ++c)
+            if (skin_ray(range, left_out, r, c)) {
+                left_out[size_t(r) * C + c] = 1;
+                ++trimmed;
+            }
+    return trimmed;
+}
+
 FaceGrid face_grid(const RangeImage& range, const RegularMeshOptions& options) {
     if (!(options.theta_max_deg > options.theta_min_deg))
         fail_input("head model options", "theta_min_deg/theta_max_deg", "empty angular range",
@@ -116,6 +136,7 @@ FaceGrid face_grid(const RangeImage& range, const RegularMeshOptions& options) {
         }
     }
     g.neck_trimmed = trim_neck_border(range, g.left_out);
+    g.crown_trimmed = trim_crown(range, g.left_out);
     auto valid = [&](int r, int j) { return skin_ray(range, g.left_out, r, sel[size_t(j)].first); };
     // A cell (r, j) spans rows r, r+1 and selected columns j, j+1 (adjacent angles).
     g.cell.assign(size_t(R - 1) * (J - 1), 0);

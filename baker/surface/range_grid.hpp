@@ -23,6 +23,7 @@ struct FaceGrid {
     std::vector<uint8_t> cell;               // (rows - 1) x (J - 1), row-major: 1 for a kept cell
     int kept = 0;                            // cells kept
     int neck_trimmed = 0;                    // skin rays below the chin left out (trim_neck_border)
+    int crown_trimmed = 0;                   // skin rays above the crown's ring left out (trim_crown)
     int rows = 0;
     int J() const { return int(sel.size()); }
     bool has(int r, int j) const { return r >= 0 && j >= 0 && r + 1 < rows && j + 1 < J() && cell[size_t(r) * (J() - 1) + j]; }
@@ -43,6 +44,17 @@ bool skin_ray(const RangeImage& range, const std::vector<uint8_t>& left_out, int
 // triangles each span one row step, not in teeth several rows long. Returns
 // the rays left out; none without a chin landmark.
 int trim_neck_border(const RangeImage& range, std::vector<uint8_t>& left_out);
+
+// The top of the head cut where the cylinder's rays stop seeing a whole ring:
+// on a range image round the full circle, every ray above the highest row in
+// which all columns have skin is left out (left_out). A horizontal section of
+// the scalp that still surrounds the cylinder's axis is met by every ray of its
+// row; above it (the crown, which the axis leaves or which ends) rays graze the
+// scalp, hit it on one side only or twice, and their cells are wedges that meet
+// at the axis. The skin then ends in one ring round the head, which the crown's
+// cap closes (bake/inner_surfaces). Returns the rays left out; none on a range
+// image that is not a full circle or has no complete row.
+int trim_crown(const RangeImage& range, std::vector<uint8_t>& left_out);
 
 // The face part's cells exactly as regular_mesh triangulates them: columns in
 // [theta_min, theta_max] (or all of them, see RegularMeshOptions), cells with

@@ -33,6 +33,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <set>
 
 using namespace mimik;
 
@@ -513,6 +514,69 @@ void check_mouth_pocket(const HeadModel& head) {
     CHECK(same_way == 0);
 }
 
+// The crown's cap (bake/inner_surfaces.hpp) closes the top of the head: no
+// skin border above the brows is left open, every border edge of the cap is
+// a skin border edge walked the other way (skin and cap are one consistently
+// oriented surface there, so a renderer culling back faces sees the cap from
+// outside), and the cap rises above its rim, by less than the rim is wide.
+// Edges are compared by their end points' positions (1e-6 mm), so the seam's
+// two copies of a node count as one.
+void check_crown(const HeadModel& head) {
+    const InnerSurfaces inner = inner_surfaces(head);
+    REQUIRE(inner.crown_vertices > 0);
+    const Eigen::Index first = inner.V.rows() - inner.crown_vertices;
+    const Eigen::Vector3d up = make_template_frame(head.landmarks, head.source).axes.col(1);
+    double brow_top = -1e300;
+    for (const auto& [name, p] : head.landmarks)
+        if (name.rfind("brow", 0) == 0) brow_top = std::max(brow_top, up.dot(p));
+    using Point = std::array<long long, 3>;
+    using Edge = std::pair<Point, Point>;  // directed, as a triangle walks it
+    auto at = [](const Eigen::Vector3d& p) {
+        return Point{std::llround(p.x() * 1e6), std::llround(p.y() * 1e6), std::llround(p.z() * 1e6)};
+    };
+    auto position = [](const Point& p) -> Eigen::Vector3d { return Eigen::Vector3d(double(p[0]), double(p[1]), double(p[2])) * 1e-6; };
+    // The border edges (walked once, never back) of the triangles with all corners >= from.
+    auto border = [&](const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, Eigen::Index from) {
+        std::map<Edge, int> walked;
+        for (Eigen::Index f = 0; f < F.rows(); ++f) {
+            if (F.row(f).minCoeff() < from) continue;
+            for (int k = 0; k < 3; ++k) {
+                const Point a = at(V.row(F(f, k)).transpose()), b = at(V.row(F(f, (k + 1) % 3)).transpose());
+                if (a != b) ++walked[{a, b}];
+            }
+        }
+        std::set<Edge> out;
+        for (const auto& [e, n] : walked)
+            if (n == 1 && !walked.count({e.second, e.first})) out.insert(e);
+        return out;
+    };
+    const std::set<Edge> skin = border(head.V, head.F, 0), cap = border(inner.V, inner.F, first);
+    int open = 0, cap_not_skin = 0;
+    for (const Edge& e : skin)
+        if (up.dot(position(e.first)) > brow_top && up.dot(position(e.second)) > brow_top &&
+            !cap.count({e.second, e.first}))
+            ++open;
+    double rim_low = 1e300, rim_high = -1e300, rim_wide = 0, top = -1e300;
+    for (const Edge& e : cap) {
+        if (!skin.count({e.second, e.first})) ++cap_not_skin;
+        rim_low = std::min(rim_low, up.dot(position(e.first)));
+        rim_high = std::max(rim_high, up.dot(position(e.first)));
+        for (const Edge& g : cap) {
+            const Eigen::Vector3d d = position(e.first) - position(g.first);
+            rim_wide = std::max(rim_wide, (d - up.dot(d) * up).norm());
+        }
+    }
+    for (Eigen::Index v = first; v < inner.V.rows(); ++v) top = std::max(top, up.dot(inner.V.row(v).transpose()));
+    std::printf("  crown cap: %d vertices, %zu rim edges at %.1f .. %.1f mm up, %.1f mm wide, its top %.1f mm above "
+                "the rim's; %d skin border edges above the brows left open, %d cap border edges not on the skin's "
+                "border the other way\n",
+                inner.crown_vertices, cap.size(), rim_low, rim_high, rim_wide, top - rim_high, open, cap_not_skin);
+    CHECK(open == 0);
+    CHECK(cap_not_skin == 0);
+    CHECK(top > rim_high);
+    CHECK(top - rim_high < rim_wide);
+}
+
 // The written asset's field of this kind and name; fails the test without it.
 const AssetField& asset_field(const MimikAsset& a, mimik_field_kind kind, const std::string& name) {
     for (const AssetField& f : a.fields)
@@ -788,6 +852,7 @@ ExpressionBake bake_and_check(const HeadModel& head, double min_corner_mm, doubl
     check_jaw_moves(head, b, axes);
     check_file_normals(head, b);
     check_mouth_pocket(head);
+    check_crown(head);
     check_teeth(head, b);
     check_gaze(head, b, axes);
     check_lip_roll(head, b, axes);

@@ -183,3 +183,59 @@ TEST_SUITE("neck border") {
         CHECK(trim_neck_border(no_chin, none) == 0);
     }
 }
+
+TEST_SUITE("crown border") {
+    // A sphere whose column c has skin up to row top_of(c) - 1 (the rows
+    // above are NaN, as where horizontal rays leave a crown).
+    RangeImage ragged_top(bool full_circle, const std::vector<int>& top_of) {
+        test::SphereSpec s;
+        s.full_circle = full_circle;
+        RangeImage r = test::sphere_in_sphere(s);
+        for (int c = 0; c < r.cols; ++c)
+            for (int row = top_of[size_t(c) % top_of.size()]; row < r.rows; ++row)
+                r.skin_radius(row, c) = std::numeric_limits<double>::quiet_NaN();
+        return r;
+    }
+    int highest_kept(const RangeImage& r, const std::vector<uint8_t>& out, int c) {
+        for (int row = r.rows - 1; row >= 0; --row)
+            if (skin_ray(r, out, row, c)) return row;
+        return -1;
+    }
+
+    TEST_CASE("the skin ends at the highest row that every column meets") {
+        const std::vector<int> tops = {55, 52, 58, 50, 57, 54};  // of 61 rows; row 49 is the highest complete one
+        const RangeImage r = ragged_top(true, tops);
+        std::vector<uint8_t> out(size_t(r.rows) * r.cols, 0);
+        const int trimmed = trim_crown(r, out);
+        int expect = 0;
+        for (int c = 0; c < r.cols; ++c) {
+            CAPTURE(c);
+            CHECK(highest_kept(r, out, c) == 49);
+            expect += tops[size_t(c) % tops.size()] - 50;
+        }
+        CHECK(trimmed == expect);
+        CHECK(face_grid(r, {}).crown_trimmed == expect);
+        // the face grid's cells then end at one row all round
+        const FaceGrid g = face_grid(r, {});
+        for (int j = 0; j + 1 < g.J(); ++j) {
+            CHECK(g.has(48, j));
+            CHECK_FALSE(g.has(49, j));
+        }
+        // A ray missing below that row (a hole in the scan) does not lower it.
+        RangeImage holed = r;
+        holed.skin_radius(30, 7) = std::numeric_limits<double>::quiet_NaN();
+        std::vector<uint8_t> out2(size_t(r.rows) * r.cols, 0);
+        CHECK(trim_crown(holed, out2) == expect);
+    }
+
+    TEST_CASE("no crown trim off a full circle, or without a complete row") {
+        const RangeImage part = ragged_top(false, {55, 52, 58});
+        std::vector<uint8_t> out(size_t(part.rows) * part.cols, 0);
+        CHECK(trim_crown(part, out) == 0);
+        RangeImage empty = test::sphere_in_sphere({});
+        empty.skin_radius.col(3).setConstant(std::numeric_limits<double>::quiet_NaN());
+        std::vector<uint8_t> none(size_t(empty.rows) * empty.cols, 0);
+        CHECK(trim_crown(empty, none) == 0);
+        CHECK(std::count(none.begin(), none.end(), uint8_t(1)) == 0);
+    }
+}

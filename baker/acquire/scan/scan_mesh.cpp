@@ -14,6 +14,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <cstdio>
 
 namespace mimik {
@@ -147,6 +148,30 @@ RangeImage scan_mesh(const ScanMesh& mesh, const Landmarks& landmarks_in, const 
                           "the circle; the sides' curve continued, not measured)",
                           back.rays, back.rows, back.widest_deg);
             progress.info(buf);
+            // Rays the first clean-up could not fill because they touched the
+            // open back (a spike rejected at the scan's edge, a ray that missed
+            // it) are enclosed now: filled like any hole, nothing rejected.
+            // Only below the highest row whose rays all have skin: above it the
+            // rays graze the crown, whose cells the skin leaves out
+            // (surface/range_grid trim_crown), and filling there would only
+            // move that row up into the grazing rays.
+            int whole = -1;
+            for (int i = r.rows - 1; i >= 0 && whole < 0; --i)
+                if (r.skin_radius.row(i).array().isFinite().all()) whole = i;
+            const Eigen::MatrixXd crown = r.skin_radius.bottomRows(r.rows - 1 - whole);
+            RangeCleanupOptions holes = options.cleanup;
+            holes.spike_mm = std::numeric_limits<double>::infinity();
+            RangeCleanupReport after = clean_range_image(r, holes);
+            for (Eigen::Index i = 0; i < crown.rows(); ++i)
+                for (Eigen::Index j = 0; j < crown.cols(); ++j)
+                    if (!std::isfinite(crown(i, j)) && std::isfinite(r.skin_radius(whole + 1 + i, j))) {
+                        r.skin_radius(whole + 1 + i, j) = kNaN;
+                        --after.filled;
+                    }
+            if (after.filled > 0) {
+                std::snprintf(buf, sizeof(buf), "%d hole rays filled that the filled back encloses", after.filled);
+                progress.info(buf);
+            }
         }
     }
 
