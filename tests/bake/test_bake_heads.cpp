@@ -893,7 +893,7 @@ TEST_CASE("heads: the ICT-FaceKit head, not calibrated on") {
     // contours: 8.8 / 8.7 mm; both printed), and closing spans it. Its
     // condyles, placed from the template (no tragus landmarks), lie 105.5 mm
     // from the lower lip (the phantom's CT 96.8, james 95.9), so AU 27's 33
-    // degrees open its lips 59.9 mm, past the measured 58.7: the bone's chord
+    // degrees open its lips 59.8 mm, past the measured 58.7: the bone's chord
     // bounds it instead.
     const ExpressionBake b = bake_and_check(head, 3.0, 15.0, 0.9, 12.5, false);
     // The fissure between the landmarks' contours (iBUG 37/38 over 41/40 and
