@@ -545,7 +545,7 @@ InnerSurfaces inner_surfaces(const HeadModel& head, const TongueShow& show) {
             c /= double(m);
             const Eigen::Vector3d e1 = up.unitOrthogonal(), e2 = up.cross(e1);
             double a = 0, alpha = 0, length = 0;
-            std::vector<double> ak(m), zk(m), phik(m), arc(m, 0.0);
+            std::vector<double> ak(m), zk(m), phik(m);
             for (size_t k = 0; k < m; ++k) {
                 const Eigen::Vector3d d = head.V.row(rim[k][0]).transpose() - c;
                 zk[k] = d.dot(up);
@@ -557,9 +557,7 @@ InnerSurfaces inner_surfaces(const HeadModel& head, const TongueShow& show) {
                 const Eigen::Vector3d radial = (d - zk[k] * up).normalized();
                 alpha += 0.5 * M_PI - std::atan2(nk.dot(up), nk.dot(radial));
                 a += ak[k];
-                const double edge = (head.V.row(rim[(k + 1) % m][0]) - head.V.row(rim[k][0])).norm();
-                length += edge;
-                if (k + 1 < m) arc[k + 1] = arc[k] + edge;
+                length += (head.V.row(rim[(k + 1) % m][0]) - head.V.row(rim[k][0])).norm();
             }
             a /= double(m);
             alpha /= double(m);
