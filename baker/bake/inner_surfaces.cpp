@@ -129,18 +129,10 @@ std::vector<std::vector<std::vector<int>>> crown_rims(const HeadModel& head, con
             turn += std::remainder((head.UV(loop[(k + 1) % loop.size()], 0) - head.UV(loop[k], 0)) / head.r_ref,
                                    2 * M_PI);
         if (std::abs(std::abs(turn) - 2 * M_PI) > M_PI) continue;
-        // Counter-clockwise about up through its centroid (the cap's order).
-        Eigen::Vector3d c = Eigen::Vector3d::Zero();
-        for (int v : loop) c += head.V.row(v).transpose();
-        c /= double(loop.size());
-        const Eigen::Vector3d e1 = up.unitOrthogonal(), e2 = up.cross(e1);
-        double about_up = 0;
-        for (size_t k = 0; k < loop.size(); ++k) {
-            const Eigen::Vector3d d0 = head.V.row(loop[k]).transpose() - c;
-            const Eigen::Vector3d d1 = head.V.row(loop[(k + 1) % loop.size()]).transpose() - c;
-            about_up += std::remainder(std::atan2(d1.dot(e2), d1.dot(e1)) - std::atan2(d0.dot(e2), d0.dot(e1)), 2 * M_PI);
-        }
-        if (about_up < 0) std::reverse(loop.begin(), loop.end());
+        // Counter-clockwise seen from above, the cap's order: theta turns that
+        // way about the cylinder's axis (the rays (sin theta, 0, cos theta)
+        // about +y, and up is the head's +y within a tilt).
+        if (turn < 0) std::reverse(loop.begin(), loop.end());
         std::vector<std::vector<int>> rim;
         for (int v : loop) rim.push_back(copies[size_t(v)]);
         rims.push_back(rim);
