@@ -6,6 +6,7 @@
 #include "bake/lip_contact.hpp"
 #include "bake/facial_motion.hpp"
 #include "bake/nonlinear_fields.hpp"
+#include "muscles/attached_muscle_force.hpp"
 #include "core/json_file.hpp"
 #include "fem/anchor_load.hpp"
 #include "fem/corotated_solve.hpp"
@@ -14,6 +15,7 @@
 #include "muscles/skin_geometry.hpp"
 
 #include <algorithm>
+#include <memory>
 #include <chrono>
 #include <cstdio>
 #include <cmath>
@@ -274,14 +276,11 @@ void solve_nonlinear(const HeadModel& head, const SkinGeometry& geometry, const 
     (void)geometry;
     progress.begin("solve", static_cast<long>(b.muscles.size()) + (b.has_jaw ? 1 : 0));
     std::vector<MuscleForceAt> forces;
-    for (const PlacedMuscle& m : b.muscles)
-        forces.push_back([&head, &m](const Eigen::MatrixXd& V) {
-            HeadModel deformed;
-            deformed.V = V;
-            deformed.F = head.F;
-            deformed.rigid = head.rigid;
-            return muscle_force(deformed, skin_geometry(V, head.F), m);
-        });
+    for (const PlacedMuscle& m : b.muscles) {
+        // the pull stays on the skin it was put on (muscles/attached_muscle_force.hpp)
+        auto attached = std::make_shared<const AttachedMuscleForce>(head, m);
+        forces.push_back([attached](const Eigen::MatrixXd& V) { return (*attached)(V); });
+    }
     // the jaw field at full intensity: the largest opening (JawAxis::max_deg);
     // smaller angles scale it (the blend formula), the metadata says so
     if (b.has_jaw) b.jaw_axis.reference_deg = b.jaw_axis.max_deg;

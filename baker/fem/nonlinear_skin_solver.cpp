@@ -640,30 +640,37 @@ std::vector<NonlinearSolution> NonlinearSkinSolver::linear_solve(const std::vect
     Eigen::SparseMatrix<double> K = pattern_;
     Eigen::MatrixXd B(n_free, static_cast<Eigen::Index>(loads.size()));
     std::vector<Eigen::VectorXd> moved(loads.size());
-    for (std::size_t j = 0; j < loads.size(); ++j) {
+    // per load, on the solve's threads
+    const int threads = std::max(1, std::min(options_.threads, static_cast<int>(loads.size())));
+    parallel_for(static_cast<int>(loads.size()), threads, [&](int jj) {
+        const std::size_t j = static_cast<std::size_t>(jj);
         const NonlinearLoad& load = loads[j];
         moved[j] = with_held(rest_, load, 1.0);
         const Eigen::VectorXd held_step = moved[j] - rest_;
+        // K_free,held * held_step: a tangent assembly (ten gradients' time), so
+        // only for a load that moves held DOFs or has a term of its own
+        const bool tangent = load.term || held_step.lpNorm<Eigen::Infinity>() > 0;
         Assembly P;
-        const Eigen::MatrixXd fol = follower_forces(rest_, load);
-        // K_free,held * held_step, and the gradient at full load with the skin at rest
         NonlinearLoad at_rest;
         at_rest.term = load.term;
-        assemble(rest_, at_rest, 0.0, nullptr, P, true, &held_step);
+        if (tangent) assemble(rest_, at_rest, 0.0, nullptr, P, true, &held_step);
+        // the gradient at full load with the skin at rest
+        const Eigen::MatrixXd fol = follower_forces(rest_, load);
         Assembly G;
         assemble(rest_, load, 1.0, fol.size() ? &fol : nullptr, G, false, nullptr);
-        B.col(static_cast<Eigen::Index>(j)) = P.held_product + free_part(G.grad, order_);
+        B.col(jj) = free_part(G.grad, order_);
+        if (tangent) B.col(jj) += P.held_product;
         if (load.term) {
             // its own tangent
             Eigen::SparseMatrix<double> Kt = pattern_;
-            Work w;
-            if (!factorize(w, Kt, P, rest_, at_rest, 0.0, nullptr, out[j]))
+            Work own;
+            if (!factorize(own, Kt, P, rest_, at_rest, 0.0, nullptr, out[j]))
                 throw Error(ErrorKind::Numerical, "nonlinear skin: the tangent at rest is singular");
-            const Eigen::VectorXd dx = -w.factor->solve(B.col(static_cast<Eigen::Index>(j)));
-            B.col(static_cast<Eigen::Index>(j)).setZero();
+            const Eigen::VectorXd dx = -own.factor->solve(B.col(jj));
+            B.col(jj).setZero();
             add_free(moved[j], dx, order_);
         }
-    }
+    });
     Work w;
     if (!factorize(w, K, A, rest_, rest_load, 0.0, nullptr, out[0]))
         throw Error(ErrorKind::Numerical, "nonlinear skin: the tangent at rest is not positive definite");

@@ -1,6 +1,7 @@
 # mimik_muscles: the muscle template, its placement on a head, linear and
 # sphincter muscle forces, the jaw rotation, FACS action units and emotions.
 add_library(mimik_muscles STATIC
+  attached_muscle_force.cpp
   emotion_set.cpp
   facs_table.cpp
   force_length.cpp

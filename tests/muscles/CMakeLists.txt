@@ -1,4 +1,4 @@
-add_executable(test_muscles main.cpp test_force_length.cpp test_muscle_model.cpp test_muscle_placement.cpp)
+add_executable(test_muscles main.cpp test_attached_force.cpp test_force_length.cpp test_muscle_model.cpp test_muscle_placement.cpp)
 target_link_libraries(test_muscles PRIVATE mimik_muscles doctest::doctest)
 target_include_directories(test_muscles PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(test_muscles PRIVATE ${MIMIK_CXX_WARNINGS})
