@@ -4,6 +4,7 @@
 // direction follows.
 #include <doctest/doctest.h>
 
+#include "flat_muscles.hpp"
 #include "core/error.hpp"
 #include "muscles/attached_muscle_force.hpp"
 #include "muscles/muscle_force.hpp"
@@ -46,14 +47,7 @@ std::vector<int> loaded(const Eigen::MatrixXd& f) {
 TEST_CASE("attached linear muscle: muscle_force at rest; slid or turned skin keeps its pull") {
     HeadModel h = sheet(-5, 40, -12, 12);
     h.rigid[10] = 1;
-    PlacedMuscle m;
-    m.origin = {0, 0, -8};
-    m.insertion = {30, 0, 0};
-    m.insertion_normal = {0, 0, 1};
-    m.origin_normal = {0, 0, 1};
-    m.width_mm = 8;
-    m.kappa = 1.5;
-    m.force_n = 3.0;
+    const PlacedMuscle m = flat_linear_muscle();
     const AttachedMuscleForce attached(h, m);
     const Eigen::MatrixXd f0 = muscle_force(h, m);
     CHECK((attached(h.V) - f0).cwiseAbs().maxCoeff() < 1e-15);
@@ -88,15 +82,7 @@ TEST_CASE("attached linear muscle: muscle_force at rest; slid or turned skin kee
 
 TEST_CASE("attached ring: muscle_force at rest; on tilted skin its pulls lie in the new tangent plane") {
     HeadModel h = sheet(-22, 22, -12, 12);
-    PlacedMuscle m;
-    m.type = MuscleType::Sphincter;
-    m.centre = {0, 0, 0};
-    m.axis_u = {1, 0, 0};
-    m.axis_v = {0, 1, 0};
-    m.normal = {0, 0, 1};
-    m.semi_axes_mm = {20, 10};
-    m.centre_pull = 0.5;
-    m.force_n = 2.0;
+    const PlacedMuscle m = flat_ring();
     const AttachedMuscleForce attached(h, m);
     const Eigen::MatrixXd f0 = muscle_force(h, m);
     CHECK((attached(h.V) - f0).cwiseAbs().maxCoeff() < 1e-15);

@@ -2,6 +2,7 @@
 // template / FACS / emotion data files and their validation.
 #include <doctest/doctest.h>
 
+#include "flat_muscles.hpp"
 #include "core/error.hpp"
 #include "core/json_file.hpp"
 #include "muscles/emotion_set.hpp"
@@ -92,14 +93,7 @@ TEST_CASE("linear muscle terms by hand: the depth below the skin does not count"
 }
 
 TEST_CASE("linear muscle loads: the paper's profile, adding up to the muscle's force") {
-    PlacedMuscle m;
-    m.origin = {0, 0, -8};
-    m.insertion = {30, 0, 0};
-    m.insertion_normal = {0, 0, 1};
-    m.origin_normal = {0, 0, 1};
-    m.width_mm = 8;
-    m.kappa = 1.5;
-    m.force_n = 3.0;
+    const PlacedMuscle m = flat_linear_muscle();
     // A 1 mm grid of skin nodes over the muscle, one of them held.
     std::vector<Eigen::Vector3d> pts;
     for (int i = -5; i <= 35; ++i)
@@ -127,15 +121,7 @@ TEST_CASE("linear muscle loads: the paper's profile, adding up to the muscle's f
 }
 
 TEST_CASE("sphincter terms by hand; each half presses toward the other with twice the ring's tension") {
-    PlacedMuscle m;
-    m.type = MuscleType::Sphincter;
-    m.centre = {0, 0, 0};
-    m.axis_u = {1, 0, 0};
-    m.axis_v = {0, 1, 0};
-    m.normal = {0, 0, 1};
-    m.semi_axes_mm = {20, 10};
-    m.centre_pull = 0.5;
-    m.force_n = 2.0;
+    const PlacedMuscle m = flat_ring();
     const SphincterTerms t = sphincter_terms(m, {10, 5, 0}, {0, 0, 1});
     CHECK(t.u_mm == doctest::Approx(10));
     CHECK(t.v_mm == doctest::Approx(5));

@@ -1,14 +1,22 @@
 // The linear and the nonlinear skin on the phantom (the 8 000-node demo face)
 // and, when the shared data is present, on james, in the same run:
 //   mimik-skin-bench [--heads phantom,james] [--jaw-deg 25] [--previews DIR] [--threads 2]
+//                    [--single FIELD]
 // Prints, per head and skin: the bake time (expression bake and the demo's
 // whole pipeline: head model + bake) and their ratio; for the jaw at --jaw-deg
 // and each emotion at full intensity the measures of issue 12: the share of
 // the rigid mandible's motion that the chin skin follows, triangle flips, the
 // largest stretch (or compression, as 1 / stretch) of triangles next to rigid
 // nodes; with --previews the emotion preview PNGs of both skins.
+// --single FIELD solves one field of the nonlinear bake alone (a muscle by its
+// name at activation 1, or "jaw" at --jaw-deg) beside the whole linear bake:
+// its Newton history and time, its largest displacement against the linear
+// field's, and for the jaw the measures above.
 #include "bake/bake_expressions.hpp"
+#include "bake/nonlinear_fields.hpp"
+#include "fem/skin_model_from_head.hpp"
 #include "core/error.hpp"
+#include "muscles/attached_muscle_force.hpp"
 #include "preview/expression_previews.hpp"
 #include "tissue/build_head_model.hpp"
 
@@ -26,6 +34,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -39,9 +48,9 @@ double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::
 
 struct Measures {
     double chin_follow = 0;   // sum d.m / sum m.m over chin skin nodes (jaw only)
-    int flips = 0;            // triangles whose normal turned by more than 90 degrees
+    int flips = 0;            // triangles with a free node whose normal turned by more than 90 degrees
     double border_stretch = 1;  // max over triangles touching a rigid node of max(l_max, 1 / l_min)
-    double max_stretch = 1;     // the same over all triangles
+    double max_stretch = 1;     // the same over all triangles with a free node
 };
 
 // principal stretches of triangle f under displacement U
@@ -61,6 +70,9 @@ Measures measure(const HeadModel& head, const Eigen::MatrixXd& U, const Eigen::M
     const Eigen::MatrixXd& V = head.V;
     for (int i = 0; i < head.F.rows(); ++i) {
         const Eigen::Vector3i f = head.F.row(i).transpose();
+        int held = 0;
+        for (int k = 0; k < 3; ++k) held += head.rigid[size_t(f[k])] ? 1 : 0;
+        if (held == 3) continue;  // prescribed (a triangle between skull and mandible may tear): not the skin's doing
         const Eigen::Vector3d p0 = V.row(f[0]).transpose(), p1 = V.row(f[1]).transpose(), p2 = V.row(f[2]).transpose();
         const Eigen::Vector3d q0 = p0 + U.row(f[0]).transpose(), q1 = p1 + U.row(f[1]).transpose(),
                               q2 = p2 + U.row(f[2]).transpose();
@@ -69,9 +81,7 @@ Measures measure(const HeadModel& head, const Eigen::MatrixXd& U, const Eigen::M
         const Eigen::Vector2d l = stretches(V, U, f);
         const double s = std::max(l.maxCoeff(), 1.0 / std::max(l.minCoeff(), 1e-12));
         m.max_stretch = std::max(m.max_stretch, s);
-        int held = 0;
-        for (int k = 0; k < 3; ++k) held += head.rigid[size_t(f[k])] ? 1 : 0;
-        if (held > 0 && held < 3) m.border_stretch = std::max(m.border_stretch, s);
+        if (held > 0) m.border_stretch = std::max(m.border_stretch, s);
     }
     if (rigid_motion && head.landmarks.count("chin")) {
         const Eigen::Vector3d chin = head.landmarks.at("chin");
@@ -120,6 +130,7 @@ int main(int argc, char** argv) {
     double jaw_deg = 25;
     std::string previews;
     int threads = 2;
+    std::string single;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         auto next = [&]() -> std::string {
@@ -136,8 +147,9 @@ int main(int argc, char** argv) {
         } else if (a == "--jaw-deg") jaw_deg = std::stod(next());
         else if (a == "--previews") previews = next();
         else if (a == "--threads") threads = std::stoi(next());
+        else if (a == "--single") single = next();
         else {
-            std::fprintf(stderr, "usage: %s [--heads phantom,james] [--jaw-deg 25] [--previews DIR] [--threads 2]\n", argv[0]);
+            std::fprintf(stderr, "usage: %s [--heads phantom,james] [--jaw-deg 25] [--previews DIR] [--threads 2] [--single FIELD]\n", argv[0]);
             return 2;
         }
     }
@@ -161,6 +173,60 @@ int main(int argc, char** argv) {
             std::printf("%s: head model %.2f s, linear expression bake %.2f s (nonlinear running)\n", which.c_str(),
                         t_head, t_lin);
             std::fflush(stdout);
+            // the jaw at jaw_deg through the blend formula of each bake
+            Eigen::MatrixXd rigid = Eigen::MatrixXd::Zero(head.V.rows(), 3);
+            for (int v = 0; v < head.V.rows(); ++v) {
+                if (head.bone(v) != 2) continue;
+                const Eigen::Vector3d x = head.V.row(v).transpose();
+                rigid.row(v) = (rotate_about_jaw_axis(bl.jaw_axis, x, jaw_deg) - x).transpose();
+            }
+            FieldRecipe jaw;
+            jaw.jaw_deg = jaw_deg;
+            char label[32];
+            std::snprintf(label, sizeof label, "jaw %.0f deg", jaw_deg);
+            if (!single.empty()) {
+                std::vector<MuscleForceAt> forces;
+                std::vector<std::string> names;
+                std::size_t muscle = 0;
+                if (single != "jaw") {
+                    while (muscle < bl.muscle_names.size() && bl.muscle_names[muscle] != single) ++muscle;
+                    if (muscle == bl.muscle_names.size())
+                        throw Error(ErrorKind::Usage, "--single: no muscle or jaw named " + single);
+                    auto attached = std::make_shared<const AttachedMuscleForce>(head, bl.muscles[muscle]);
+                    forces.push_back([attached](const Eigen::MatrixXd& V) { return (*attached)(V); });
+                    names.push_back(single);
+                }
+                {
+                    // what a Newton step is made of, on this head
+                    const fem::NonlinearSkinSolver probe(fem::skin_model(head));
+                    const fem::NonlinearLoad none;
+                    auto t = Clock::now();
+                    (void)probe.gradient(probe.rest_coefficients(), none);
+                    const double t_grad = since(t);
+                    t = Clock::now();
+                    (void)probe.tangent(probe.rest_coefficients(), none);
+                    std::printf("%s: one gradient %.2f s, one tangent assembly %.2f s\n", which.c_str(), t_grad,
+                                since(t));
+                }
+                const auto t2 = Clock::now();
+                const NonlinearFields f = solve_nonlinear_fields(head, names, forces,
+                                                                 single == "jaw" ? &bl.jaw_axis : nullptr, jaw_deg,
+                                                                 threads, silent_progress());
+                const double t_non = since(t2);
+                const fem::NonlinearSolution& s = single == "jaw" ? f.jaw : f.muscles.front();
+                const Eigen::MatrixXd linear = single == "jaw" ? bl.field(jaw) : bl.muscle_fields[muscle];
+                std::printf("%s: %ld nodes, %ld free unknowns; the nonlinear field of %s alone: %.1f s (%.1fx the "
+                            "whole linear expression bake), %s\n",
+                            which.c_str(), long(head.V.rows()), f.unknowns, single.c_str(), t_non, t_non / t_lin,
+                            residual_history_text(s).c_str());
+                std::printf("  largest displacement: nonlinear %.2f mm, linear %.2f mm\n",
+                            s.displacement.rowwise().norm().maxCoeff(), linear.rowwise().norm().maxCoeff());
+                if (single == "jaw") {
+                    print_measures("linear", label, measure(head, linear, &rigid), true);
+                    print_measures("nonlinear", label, measure(head, s.displacement, &rigid), true);
+                }
+                continue;
+            }
             const auto t2 = Clock::now();
             const ExpressionBake bn = bake_expressions(head, non);
             const double t_non = since(t2);
@@ -175,17 +241,6 @@ int main(int argc, char** argv) {
             std::printf("  nonlinear: %d Newton iterations over %zu fields, worst final residual %.1e\n",
                         factorisations, bn.residual_histories.size(),
                         *std::max_element(bn.residuals.begin(), bn.residuals.end()));
-            // the jaw at jaw_deg through the blend formula of each bake
-            Eigen::MatrixXd rigid = Eigen::MatrixXd::Zero(head.V.rows(), 3);
-            for (int v = 0; v < head.V.rows(); ++v) {
-                if (head.bone(v) != 2) continue;
-                const Eigen::Vector3d x = head.V.row(v).transpose();
-                rigid.row(v) = (rotate_about_jaw_axis(bl.jaw_axis, x, jaw_deg) - x).transpose();
-            }
-            FieldRecipe jaw;
-            jaw.jaw_deg = jaw_deg;
-            char label[32];
-            std::snprintf(label, sizeof label, "jaw %.0f deg", jaw_deg);
             print_measures("linear", label, measure(head, bl.field(jaw), &rigid), true);
             print_measures("nonlinear", label, measure(head, bn.field(jaw), &rigid), true);
             for (std::size_t e = 0; e < bl.emotion_names.size(); ++e) {
